@@ -1,0 +1,62 @@
+# The front door. Two commands matter (see README.md):
+#   make serve   build the figures and the site, serve it with live reload on 127.0.0.1:8000
+#   make test    install what the tests need (Chromium included) and run every test
+# Everything is installed from the lock files (uv.lock, package-lock.json) on first use.
+
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+UV_VERSION := 0.13.14
+TOOLS := .tools
+UV := $(shell command -v uv 2>/dev/null || echo $(TOOLS)/bin/uv)
+RUN := $(UV) run --locked --no-sync
+export NO_MKDOCS_2_WARNING := 1
+export UV_LINK_MODE := copy
+
+.PHONY: help env serve build test pdf bench browser clean
+
+help:
+	@echo "make serve   build figures + site, serve with live reload at http://127.0.0.1:8000"
+	@echo "make test    install what the tests need and run the whole test suite"
+	@echo "make build   build the site into site/ (no server)"
+	@echo "make pdf     build the print version of the whole site as site/rodrigues.pdf"
+	@echo "make bench   benchmark the library against scipy"
+
+$(TOOLS)/bin/uv:
+	python3 -m venv $(TOOLS)
+	$(TOOLS)/bin/python -m pip install --quiet "uv==$(UV_VERSION)"
+
+.venv/.synced: uv.lock pyproject.toml | $(UV)
+	$(UV) sync --locked
+	@touch $@
+
+node_modules/.package-lock.json: package-lock.json package.json
+	npm ci --no-audit --no-fund
+
+env: .venv/.synced node_modules/.package-lock.json
+
+serve: env
+	$(RUN) mkdocs serve --dev-addr 127.0.0.1:8000 --livereload
+
+build: env
+	$(RUN) mkdocs build --strict
+
+# The browser tests need Debian's Chromium; PDF checks need pdftotext (poppler-utils).
+browser:
+	@if ! command -v chromium >/dev/null || ! command -v pdftotext >/dev/null; then \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium poppler-utils; \
+	fi
+
+test: env browser
+	$(RUN) pytest
+
+pdf: build
+	$(RUN) python scripts/print_pdf.py site
+
+bench: env
+	$(RUN) python scripts/bench.py
+
+clean:
+	rm -rf site .cache .pytest_cache .mypy_cache .ruff_cache .hypothesis

@@ -1,0 +1,142 @@
+site_name: "rodrigues: from the matrix exponential to Rodrigues' formula"
+site_description: >-
+  Rodrigues' rotation formula derived step by step from the exponential of a skew-symmetric
+  matrix, with the convergence and floating-point behaviour of the series measured by a small
+  exact Python library.
+site_author: The rodrigues authors
+# Instant navigation needs site_url to match the serving origin (port included).
+site_url: http://127.0.0.1:8000/
+copyright: >-
+  Text and figures CC BY 4.0, code MIT &middot; The rodrigues authors
+# The URLs are part of every citation: page.html#eq-label. They stay this way for good.
+use_directory_urls: false
+strict: true
+
+theme:
+  name: material
+  # No font CDN: the theme's system font stack is used.
+  font: false
+  language: en
+  icon:
+    logo: material/rotate-3d-variant
+  palette:
+    - media: "(prefers-color-scheme: light)"
+      scheme: default
+      primary: indigo
+      accent: deep orange
+      toggle:
+        icon: material/weather-night
+        name: Switch to the dark palette
+    - media: "(prefers-color-scheme: dark)"
+      scheme: slate
+      primary: indigo
+      accent: deep orange
+      toggle:
+        icon: material/weather-sunny
+        name: Switch to the light palette
+  features:
+    - navigation.instant
+    - navigation.tracking
+    - navigation.sections
+    - navigation.footer
+    - navigation.top
+    - toc.follow
+    - search.highlight
+    - content.code.copy
+
+nav:
+  - Home: index.md
+  - Derivation:
+      - rotations-as-exponentials.md
+      - cross-product-matrix.md
+      - exponential-series.md
+      - euler-formula.md
+      - powers.md
+      - rodrigues-formula.md
+      - geometry.md
+  - Numerics:
+      - convergence.md
+      - floating-point.md
+      - inverse.md
+  - exercises.md
+  - original-derivation.md
+  - API reference:
+      - api/index.md
+      - api/cross.md
+      - api/series.md
+      - api/closed_form.md
+      - api/inverse.md
+      - api/error.md
+      - api/reference.md
+  - cite.md
+  - changelog.md
+
+markdown_extensions:
+  - abbr
+  - admonition
+  - attr_list
+  - def_list
+  - footnotes
+  - md_in_html
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.details
+  - pymdownx.highlight:
+      anchor_linenums: false
+  - pymdownx.inlinehilite
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+  - pymdownx.superfences
+
+plugins:
+  - search
+  - offline
+  - autorefs
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [src]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            show_root_toc_entry: false
+            heading_level: 2
+            members_order: source
+            show_signature_annotations: true
+            separate_signature: true
+            signature_crossrefs: false
+            show_symbol_type_heading: true
+            show_symbol_type_toc: true
+            filters: ["!^_"]
+  - print-site:
+      add_to_navigation: true
+      print_page_title: "The whole site, for print"
+      add_table_of_contents: true
+      add_cover_page: false
+      enumerate_headings: false
+      enumerate_figures: false
+      path_to_pdf: ""
+
+hooks:
+  - scripts/hooks/katex.py
+
+extra_css:
+  - stylesheets/extra.css
+extra_javascript:
+  - javascripts/equations.js
+
+watch:
+  - src
+  - scripts
+  - CHANGELOG.md
+
+extra:
+  # Offline search's shim, served from the site (the offline plugin would load it remotely).
+  polyfills:
+    - assets/javascripts/iframe-worker-shim.js

@@ -1,0 +1,371 @@
+r"""MkDocs hook: math rendered at build time by KaTeX, equations numbered by chapter.
+
+One job: turn the math that ``pymdownx.arithmatex`` (generic mode) leaves in each page into
+KaTeX HTML, so that pages carry no math JavaScript at all.
+
+* Chapters are numbered in ``nav`` order; a page whose front matter says ``unnumbered: true``
+  takes no number. The H1 of a numbered page gets its number.
+* Every display equation holds exactly one ``\label{eq:name}``; it is numbered
+  ``chapter.index`` in page order, and its anchor is ``#eq-name``, made from the label and
+  never from the number, so links survive renumbering. On any page a display may instead
+  hold ``\restate{eq:name}``: it shows that equation again with the original number, linked
+  to the original.
+* ``\eqref{eq:name}`` in prose becomes a link that shows the number, across pages; inside
+  math it becomes the number as text.
+* A TeX error, a display with no label, a duplicate or unknown label is a warning, so
+  ``mkdocs build --strict`` fails on it.
+
+KaTeX runs in one persistent node process per build (``scripts/katex_server.js``): each page
+sends all its math in one request. The KaTeX stylesheet and fonts and the iframe-worker shim
+(for offline search) are copied from ``node_modules`` into the site as generated files.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import logging
+import re
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mkdocs.structure.files import File, Files
+from mkdocs.structure.nav import Navigation
+from mkdocs.structure.pages import Page
+from mkdocs.utils import get_relative_url
+from mkdocs.utils.meta import get_data
+
+log = logging.getLogger("mkdocs.plugins.rodrigues.katex")
+
+ROOT = Path(__file__).resolve().parents[2]
+NODE_MODULES = ROOT / "node_modules"
+SERVER = ROOT / "scripts" / "katex_server.js"
+
+KATEX_DIST = NODE_MODULES / "katex" / "dist"
+KATEX_CSS = "assets/katex/katex.min.css"
+SHIM = "assets/javascripts/iframe-worker-shim.js"
+
+# What arithmatex (generic mode) emits for inline and display math.
+INLINE_RE = re.compile(r'<span class="arithmatex">\\\((.*?)\\\)</span>', re.S)
+DISPLAY_RE = re.compile(r'<div class="arithmatex">\\\[(.*?)\\\]</div>', re.S)
+LABEL_RE = re.compile(r"\\label\{(eq:[A-Za-z0-9:_.-]+)\}")
+RESTATE_RE = re.compile(r"\\restate\{(eq:[A-Za-z0-9:_.-]+)\}")
+EQREF_RE = re.compile(r"\\eqref\{([^}]*)\}")
+# Display math in the Markdown source, once fenced code is removed.
+SOURCE_DISPLAY_RE = re.compile(r"\$\$(.+?)\$\$", re.S)
+FENCE_RE = re.compile(r"^([ \t]*)(`{3,}|~{3,}).*?^\1\2[ \t]*$", re.S | re.M)
+# HTML regions where \eqref is shown as written, not linked.
+CODE_RE = re.compile(r"(<(pre|code)\b.*?</\2>)", re.S)
+H1_RE = re.compile(r"(<h1\b[^>]*>)", re.S)
+
+
+@dataclass
+class Equation:
+    label: str
+    number: str
+    page_url: str
+    src_uri: str
+
+
+@dataclass
+class State:
+    chapters: dict[str, str] = field(default_factory=dict)  # src_uri -> chapter number
+    equations: dict[str, Equation] = field(default_factory=dict)
+    renderer: Renderer | None = None
+
+
+STATE = State()
+
+
+class Renderer:
+    """The node process that runs KaTeX, started once and fed one page at a time."""
+
+    def __init__(self) -> None:
+        if not (NODE_MODULES / "katex").is_dir():
+            msg = "node_modules/katex is missing: run `npm ci` (the README's commands do)"
+            raise RuntimeError(msg)
+        self.proc = subprocess.Popen(
+            ["node", str(SERVER)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            encoding="utf-8",
+            cwd=ROOT,
+        )
+
+    def render(self, items: list[tuple[str, bool]]) -> list[dict[str, str]]:
+        if not items:
+            return []
+        assert self.proc.stdin is not None and self.proc.stdout is not None
+        request = {"items": [{"tex": tex, "display": display} for tex, display in items]}
+        self.proc.stdin.write(json.dumps(request) + "\n")
+        self.proc.stdin.flush()
+        answer = json.loads(self.proc.stdout.readline())
+        if "fatal" in answer:
+            raise RuntimeError(f"KaTeX server failed: {answer['fatal']}")
+        results: list[dict[str, str]] = answer["results"]
+        return results
+
+    def close(self) -> None:
+        if self.proc.poll() is None:
+            assert self.proc.stdin is not None
+            self.proc.stdin.close()
+            try:
+                self.proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+
+
+def _renderer() -> Renderer:
+    if STATE.renderer is None:
+        STATE.renderer = Renderer()
+    return STATE.renderer
+
+
+def _close() -> None:
+    if STATE.renderer is not None:
+        STATE.renderer.close()
+        STATE.renderer = None
+
+
+def anchor(label: str) -> str:
+    """The HTML id of an equation: its label with the ``eq:`` prefix as ``eq-``."""
+    return "eq-" + label.removeprefix("eq:").replace(":", "-")
+
+
+# ---------------------------------------------------------------------------------------
+# Events
+
+
+def on_config(config: Any) -> Any:
+    config.extra_css = [KATEX_CSS, *[c for c in config.extra_css if c != KATEX_CSS]]
+    # The offline plugin adds a remote shim unless one named iframe-worker is listed already;
+    # its on_config runs before this hook, so mkdocs.yml lists ours in extra.polyfills.
+    if SHIM not in config.extra.get("polyfills", []):
+        log.warning("mkdocs.yml must list %s in extra.polyfills", SHIM)
+    return config
+
+
+def on_files(files: Files, config: Any) -> Files:
+    """Serve KaTeX's stylesheet and fonts and the offline-search shim from the site."""
+    assets = {KATEX_CSS: KATEX_DIST / "katex.min.css"}
+    for font in sorted((KATEX_DIST / "fonts").iterdir()):
+        assets[f"assets/katex/fonts/{font.name}"] = font
+    assets[SHIM] = NODE_MODULES / "iframe-worker" / "shim" / "index.js"
+    for uri, path in assets.items():
+        if not path.is_file():
+            log.warning("asset %s is missing (run `npm ci`)", path)
+            continue
+        files.append(File.generated(config, uri, abs_src_path=str(path)))
+    return files
+
+
+def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
+    """Number the chapters in nav order and every labelled display equation in them."""
+    STATE.chapters.clear()
+    STATE.equations.clear()
+    chapter = 0
+    for page in nav.pages:
+        path = Path(page.file.abs_src_path or "")
+        if page.file.generated_by or not path.is_file():
+            continue  # a page made by a plugin (the print page) is not a chapter
+        source = path.read_text(encoding="utf-8")
+        _, meta = get_data(source)
+        number: str | None = None
+        if not meta.get("unnumbered", False):
+            chapter += 1
+            number = str(meta.get("chapter", chapter))
+            STATE.chapters[page.file.src_uri] = number
+        _collect_labels(source, page, number)
+    return nav
+
+
+def _collect_labels(source: str, page: Page, chapter: str | None) -> None:
+    body = FENCE_RE.sub("", source)
+    index = 0
+    for match in SOURCE_DISPLAY_RE.finditer(body):
+        labels = LABEL_RE.findall(match.group(1))
+        if not labels:
+            continue  # reported with its context when the page is rendered
+        if chapter is None:
+            log.warning(
+                "%s: \\label{%s} on an unnumbered page; use \\restate{...} here",
+                page.file.src_uri,
+                labels[0],
+            )
+            continue
+        index += 1
+        for label in labels:
+            if label in STATE.equations:
+                other = STATE.equations[label]
+                log.warning(
+                    "%s: duplicate equation label %s (already defined in %s)",
+                    page.file.src_uri,
+                    label,
+                    other.src_uri,
+                )
+                continue
+            STATE.equations[label] = Equation(
+                label, f"{chapter}.{index}", page.url, page.file.src_uri
+            )
+
+
+def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> str:
+    number = STATE.chapters.get(page.file.src_uri)
+    if number is not None:
+        page.meta["chapter_number"] = number
+    return markdown
+
+
+def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
+    """Render the page's math, number its displays and link its equation references."""
+    where = page.file.src_uri
+    items: list[tuple[str, bool]] = []
+    displays: list[tuple[str, Equation | None, bool]] = []
+
+    def collect_display(match: re.Match[str]) -> str:
+        tex = html.unescape(match.group(1)).strip()
+        labels = LABEL_RE.findall(tex)
+        restated = RESTATE_RE.findall(tex)
+        equation: Equation | None = None
+        if len(labels) + len(restated) != 1:
+            log.warning(
+                "%s: a display equation needs exactly one \\label{eq:...} (or \\restate); "
+                "found %d in: %s",
+                where,
+                len(labels) + len(restated),
+                _excerpt(tex),
+            )
+        name = (labels or restated or [None])[0]
+        if name is not None:
+            equation = STATE.equations.get(name)
+            if equation is None and restated:
+                log.warning("%s: \\restate{%s}: no such equation", where, name)
+        tex = LABEL_RE.sub("", RESTATE_RE.sub("", tex))
+        tex = _eqref_in_math(tex, where)
+        if equation is not None:
+            tex += f"\\tag{{{equation.number}}}"
+        items.append((tex, True))
+        displays.append((tex, equation, bool(restated)))
+        return f"\x00D{len(displays) - 1}\x00"
+
+    def collect_inline(match: re.Match[str]) -> str:
+        tex = _eqref_in_math(html.unescape(match.group(1)).strip(), where)
+        items.append((tex, False))
+        return f"\x00I{len(items) - 1}\x00"
+
+    text = DISPLAY_RE.sub(collect_display, html_text)
+    text = INLINE_RE.sub(collect_inline, text)
+    results = _renderer().render(items)
+
+    rendered: list[str] = []
+    for (tex, display), result in zip(items, results):
+        if "error" in result:
+            log.warning("%s: KaTeX could not render %s: %s", where, _excerpt(tex), result["error"])
+            rendered.append(f'<code class="katex-error">{html.escape(tex)}</code>')
+        else:
+            rendered.append(result["html"])
+
+    display_index = {}
+    pos = 0
+    for i, (_, display) in enumerate(items):
+        if display:
+            display_index[pos] = i
+            pos += 1
+
+    def put_display(match: re.Match[str]) -> str:
+        k = int(match.group(1))
+        tex, equation, restated = displays[k]
+        body = rendered[display_index[k]]
+        return _equation_html(body, tex, equation, restated, page)
+
+    text = re.sub(r"\x00D(\d+)\x00", put_display, text)
+    text = re.sub(r"\x00I(\d+)\x00", lambda m: rendered[int(m.group(1))], text)
+    text = _link_eqrefs(text, page)
+
+    number = STATE.chapters.get(page.file.src_uri)
+    if number is not None:
+        text = H1_RE.sub(rf'\1<span class="chapter-number">{number}</span> ', text, count=1)
+    return text
+
+
+def _equation_html(
+    body: str, tex: str, equation: Equation | None, restated: bool, page: Page
+) -> str:
+    if equation is None:
+        return f'<div class="equation">{body}</div>'
+    number = equation.number
+    target = anchor(equation.label)
+    source = html.escape(LABEL_RE.sub("", tex).replace(f"\\tag{{{number}}}", "").strip())
+    if restated:
+        href = get_relative_url(equation.page_url, page.url) + "#" + target
+        return (
+            f'<div class="equation equation-restated" data-label="{equation.label}">{body}'
+            f'<span class="equation-tools"><a class="equation-permalink" href="{href}" '
+            f'title="Equation ({number}) where it is derived">({number})</a></span></div>'
+        )
+    return (
+        f'<div class="equation" id="{target}" data-label="{equation.label}" '
+        f'data-number="{number}">{body}'
+        f'<span class="equation-tools">'
+        f'<a class="equation-permalink" href="#{target}" '
+        f'aria-label="Link to equation ({number})" title="Link to equation ({number})">#</a>'
+        f'<button type="button" class="equation-copy" data-tex="{source}" '
+        f'aria-label="Copy the LaTeX of equation ({number})" '
+        f'title="Copy the LaTeX of equation ({number})">TeX</button>'
+        f"</span></div>"
+    )
+
+
+def _eqref_in_math(tex: str, where: str) -> str:
+    def number(match: re.Match[str]) -> str:
+        equation = STATE.equations.get(match.group(1))
+        if equation is None:
+            log.warning("%s: \\eqref{%s}: no such equation", where, match.group(1))
+            return r"\text{(??)}"
+        return rf"\text{{({equation.number})}}"
+
+    return EQREF_RE.sub(number, tex)
+
+
+def _link_eqrefs(text: str, page: Page) -> str:
+    def link(match: re.Match[str]) -> str:
+        label = match.group(1)
+        equation = STATE.equations.get(label)
+        if equation is None:
+            log.warning("%s: \\eqref{%s}: no such equation", page.file.src_uri, label)
+            return f'<span class="eqref eqref-missing">(??)</span>'
+        href = get_relative_url(equation.page_url, page.url)
+        href = ("" if href in (".", "./") else href) + "#" + anchor(label)
+        if equation.page_url == page.url:
+            href = "#" + anchor(label)
+        return f'<a class="eqref" href="{href}" data-label="{label}">({equation.number})</a>'
+
+    parts = CODE_RE.split(text)
+    out = []
+    skip = 0
+    for part in parts:
+        if skip:
+            skip -= 1
+            continue
+        if CODE_RE.fullmatch(part):
+            out.append(part)
+            skip = 1  # the regex's inner group repeats the tag name
+        else:
+            out.append(EQREF_RE.sub(link, part))
+    return "".join(out)
+
+
+def _excerpt(tex: str) -> str:
+    flat = " ".join(tex.split())
+    return flat if len(flat) <= 80 else flat[:77] + "..."
+
+
+def on_post_build(config: Any) -> None:
+    _close()
+
+
+def on_build_error(error: Exception) -> None:
+    _close()
