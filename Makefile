@@ -50,7 +50,7 @@ browser:
 	fi
 
 test: env browser
-	$(RUN) pytest
+	$(RUN) pytest --cov --cov-report=term-missing:skip-covered --cov-fail-under=95
 
 pdf: build
 	$(RUN) python scripts/print_pdf.py site

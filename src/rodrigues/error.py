@@ -1,0 +1,649 @@
+r"""How far the truncated series is from the rotation: exact error, bound, terms needed, rounding.
+
+For a unit axis $\mathbf n$ and an angle $\phi$, the matrix $[\mathbf n]_\times$ is normal
+(it is skew-symmetric) with eigenvalues $0$ and $\pm i$. So the truncation error of the
+exponential series, $E_N(\phi) = e^{\phi[\mathbf n]_\times} - S_N(\phi[\mathbf n]_\times)$, is
+the same function of the matrix, $r_N(\phi[\mathbf n]_\times)$, with
+$r_N(z) = e^z - \sum_{k<N} z^k/k!$ the remainder of the scalar series; its eigenvalues are
+$r_N(0)$ and $r_N(\pm i\phi)$, with orthonormal eigenvectors. For $N \ge 1$, $r_N(0) = 0$ and
+$|r_N(-i\phi)| = |r_N(i\phi)|$, hence
+
+$\|E_N\|_2 = |r_N(i\phi)|, \qquad \|E_N\|_F = \sqrt{2}\,|r_N(i\phi)|,$
+
+independently of the axis, \eqref{eq:truncation-error} and \eqref{eq:frobenius-error}.
+For $N = 0$, $E_0 = e^{\phi[\mathbf n]_\times}$ is itself a rotation: $\|E_0\|_2 = 1$ and
+$\|E_0\|_F = \sqrt 3$.
+
+:func:`truncation_error` evaluates $|r_N(i\phi)|$ to about one unit in the last place for
+every $\phi$ and $N$ (including values that underflow), using double-double arithmetic
+(pairs of ``float64`` carrying about 32 digits) so that neither the cancellation in
+$e^{i\phi} - S_N$ nor the rounding of the $N$ products in $\phi^N/N!$ shows in the result.
+The rest of the module builds on it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from rodrigues._validation import as_real_array, as_terms, describe
+
+__all__ = [
+    "lagrange_bound",
+    "rounding_error_model",
+    "terms_needed",
+    "truncation_error",
+]
+
+_F64 = NDArray[np.float64]
+_I64 = NDArray[np.int64]
+_FloatArray = NDArray[np.floating[Any]]
+Norm = Literal["spectral", "fro"]
+_NORMS = ("spectral", "fro")
+
+# The constant of the rounding-error model, measured (see rounding_error_model's Notes).
+ROUNDING_MODEL_CONSTANT = 1.0
+
+# Stop summing a tail once what is left is below 2^-110 of the sum: below the double-double
+# working precision (2^-106), so the tail is complete to the precision it is carried in.
+_TAIL_STOP = 2.0**-110
+# Veltkamp's splitting constant for float64: 2^27 + 1.
+_SPLIT = 134217729.0
+# Exponents beyond these certainly underflow / overflow once applied to a mantissa in
+# [2^-130, 2^130]; clipping keeps np.ldexp in its int range.
+_EXP_CLIP = 1 << 16
+
+
+# --- double-double arithmetic ------------------------------------------------------------------
+# A double-double number is a pair (hi, lo) of float64 with |lo| <= ulp(hi)/2 and value
+# hi + lo: about 106 bits of significand. The error-free transformations are Knuth's TwoSum
+# and Dekker's TwoProduct (with Veltkamp's split); see T. J. Dekker, "A floating-point
+# technique for extending the available precision", Numerische Mathematik 18 (1971), and
+# Y. Hida, X. S. Li and D. H. Bailey, "Algorithms for quad-double precision floating point
+# arithmetic", ARITH 15 (2001).
+# Every operand here is scaled to a modest range first, so the split cannot overflow.
+
+_DD = tuple[_F64, _F64]
+
+
+def _two_sum(a: _F64, b: _F64) -> _DD:
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _quick_two_sum(a: _F64, b: _F64) -> _DD:
+    s = a + b
+    return s, b - (s - a)
+
+
+def _split(a: _F64) -> _DD:
+    c = _SPLIT * a
+    hi = c - (c - a)
+    return hi, a - hi
+
+
+def _two_prod(a: _F64, b: _F64) -> _DD:
+    p = a * b
+    ah, al = _split(a)
+    bh, bl = _split(b)
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+def _dd_add(a: _DD, b: _DD) -> _DD:
+    s, e = _two_sum(a[0], b[0])
+    t, f = _two_sum(a[1], b[1])
+    s, e = _quick_two_sum(s, e + t)
+    return _quick_two_sum(s, e + f)
+
+
+def _dd_neg(a: _DD) -> _DD:
+    return -a[0], -a[1]
+
+
+def _dd_mul(a: _DD, b: _DD) -> _DD:
+    p, e = _two_prod(a[0], b[0])
+    return _quick_two_sum(p, e + (a[0] * b[1] + a[1] * b[0]))
+
+
+def _dd_mul_d(a: _DD, b: _F64) -> _DD:
+    p, e = _two_prod(a[0], b)
+    return _quick_two_sum(p, e + a[1] * b)
+
+
+def _dd_div_d(a: _DD, b: float) -> _DD:
+    q1 = a[0] / b
+    p, e = _two_prod(q1, np.full_like(q1, b))
+    r = ((a[0] - p) - e) + a[1]
+    return _quick_two_sum(q1, r / b)
+
+
+def _dd_ldexp(a: _DD, e: _I64) -> _DD:
+    return np.ldexp(a[0], e), np.ldexp(a[1], e)
+
+
+def _dd_abs_to_float(re: _DD, im: _DD, scale: _DD | None = None) -> _F64:
+    """sqrt(scale^2 (re^2 + im^2)) rounded once to float64 (scale = 1 when None)."""
+    q = _dd_add(_dd_mul(re, re), _dd_mul(im, im))
+    if scale is not None:
+        q = _dd_mul(q, _dd_mul(scale, scale))
+    # one Newton step on the float64 square root gives it to double-double accuracy
+    s0 = np.sqrt(q[0])
+    safe = np.where(s0 > 0, s0, 1.0)
+    p, e = _two_prod(s0, s0)
+    corr = (((q[0] - p) - e) + q[1]) / (2.0 * safe)
+    return np.where(s0 > 0, s0 + corr, 0.0)
+
+
+def _ldexp_out(m: _F64, e: _I64) -> _F64:
+    """m 2^e as float64; underflows to subnormals or 0 and overflows to inf silently."""
+    with np.errstate(over="ignore", under="ignore"):
+        return np.ldexp(m, np.clip(e, -_EXP_CLIP, _EXP_CLIP))
+
+
+# --- the remainder |r_N(i x)| -------------------------------------------------------------------
+
+
+def _add_power_of_i(re: _DD, im: _DD, a: _DD, k: int) -> tuple[_DD, _DD]:
+    """(re, im) + i^k a."""
+    r = k % 4
+    if r == 0:
+        return _dd_add(re, a), im
+    if r == 1:
+        return re, _dd_add(im, a)
+    if r == 2:
+        return _dd_add(re, _dd_neg(a)), im
+    return re, _dd_add(im, _dd_neg(a))
+
+
+def _tail_factor(x: _F64, n: int) -> tuple[_DD, _DD]:
+    r"""T = sum_{j>=0} (i x)^j n! / (n + j)!, so that r_n(i x) = (i x)^n / n! T.
+
+    Used only where 0 <= x <= n: the ratio of consecutive terms, x/(n + j), is below 1
+    from the first step, so the terms decrease and their sum is at most about
+    min(n + 1, sqrt(pi n / 2)) times |T| (|T| stays above 0.7 there): the cancellation costs
+    at most a few digits out of the ~32 of double-double, nothing at float64 precision.
+    """
+    one = np.ones_like(x)
+    zero = np.zeros_like(x)
+    b: _DD = (one, zero.copy())
+    re: _DD = (one.copy(), zero.copy())
+    im: _DD = (zero.copy(), zero.copy())
+    active = x > 0
+    j = 0
+    while active.any():
+        j += 1
+        b = _dd_div_d(_dd_mul_d(b, x), float(n + j))
+        b = (np.where(active, b[0], 0.0), np.where(active, b[1], 0.0))
+        re, im = _add_power_of_i(re, im, b, j)
+        # what is left after term j is below b_j rho / (1 - rho), rho = x / (n + j + 1) < 1
+        rest = b[0] * x / (n + j + 1 - x)
+        active &= rest > _TAIL_STOP * (np.abs(re[0]) + np.abs(im[0]))
+    return re, im
+
+
+def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
+    r"""|r_M(i x)| for M = nmax (shape x.shape), or for M = 0..nmax (shape x.shape + (nmax+1,)).
+
+    x is a 1-D float64 array of finite values >= 0, nmax >= 0. Two representations of the
+    same number are used, each where it is well conditioned:
+
+    * M < x ("head"): r_M(i x) = e^{ix} - S_M(ix), accumulated forward from
+      1 - e^{ix} = 2 sin^2(x/2) - i sin x. Here the terms x^k/k! (k < M < x) increase, and
+      |S_M - e^{ix}| is at least about the last term added (the minimum of |r_M(ix)| over
+      2 <= M < x is 1.787..., at M = 2, x -> 2), so the sum in double-double is accurate and
+      the float64 rounding of sin and cos (about 1e-16 absolute) costs at most a fraction of
+      an ulp of the result.
+    * M >= x ("tail"): r_M(ix) = (ix)^M/M! T_M with the tail factor of `_tail_factor`, a sum
+      of decreasing terms. (A direct difference here would lose the digits of the largest
+      term, up to e^x/sqrt(2 pi x), against a result that can be as small as underflow.)
+      With every=True the tails for M < nmax come from the one at nmax by the backward
+      recurrence r_M = r_{M+1} + (ix)^M/M!, which adds terms in increasing size and is
+      stable for the same reason.
+
+    M = 0 is 1 and M = 1 is 2|sin(x/2)| (exact formulas, one rounding each).
+
+    x^k/k! is carried as a double-double mantissa in [1/2, 1) and an integer exponent, so
+    it neither overflows nor underflows for any input; the result is rounded once.
+    """
+    size = x.shape[0]
+    mx, ex = np.frexp(x)
+    ex = ex.astype(np.int64)
+    a: _DD = (np.ones(size), np.zeros(size))
+    big_e = np.zeros(size, dtype=np.int64)
+    s_half = np.sin(0.5 * x)
+    two_s2 = _two_prod(2.0 * s_half, s_half)
+    acc_re: _DD = two_s2
+    acc_im: _DD = (-np.sin(x), np.zeros(size))
+
+    out = np.empty((size, nmax + 1)) if every else np.empty(size)
+    if every:
+        out[:, 0] = 1.0
+        if nmax >= 1:
+            out[:, 1] = 2.0 * np.abs(s_half)
+    store: list[tuple[_DD, _I64]] = [(a, big_e.copy())]
+    head_last = np.zeros(size)
+    for k in range(1, nmax + 1):
+        a = _dd_div_d(_dd_mul_d(a, mx), float(k))
+        d = np.frexp(a[0])[1].astype(np.int64)
+        a = _dd_ldexp(a, -d)
+        shift = ex + d  # x^k/k! = a 2^big_e with a back in [1/2, 1)
+        big_e = big_e + shift
+        if every:
+            store.append((a, big_e.copy()))
+        if k < nmax:
+            # acc holds S_k - e^{ix}; keep it only while the head is the branch in use
+            # (k + 1 < x), otherwise drop it before it can grow out of range
+            live = (k + 1) < x
+            acc_re = _dd_ldexp(acc_re, -shift)
+            acc_im = _dd_ldexp(acc_im, -shift)
+            acc_re, acc_im = _add_power_of_i(acc_re, acc_im, a, k)
+            acc_re = (np.where(live, acc_re[0], 0.0), np.where(live, acc_re[1], 0.0))
+            acc_im = (np.where(live, acc_im[0], 0.0), np.where(live, acc_im[1], 0.0))
+            head = _ldexp_out(_dd_abs_to_float(acc_re, acc_im), big_e)
+            if every:
+                out[:, k + 1] = np.where(live, head, np.nan)
+            elif k + 1 == nmax:
+                head_last = head
+
+    if not every:
+        if nmax == 0:
+            return np.ones(size)
+        if nmax == 1:
+            return 2.0 * np.abs(s_half)
+        tail_part = x <= nmax
+        result: _F64 = np.array(head_last, dtype=np.float64)
+        if tail_part.any():
+            xt = x[tail_part]
+            t_re, t_im = _tail_factor(xt, nmax)
+            at = (a[0][tail_part], a[1][tail_part])
+            m = _dd_abs_to_float(t_re, t_im, at)
+            result[tail_part] = _ldexp_out(m, big_e[tail_part])
+        return result
+
+    # every=True: tails for nmax >= M >= max(x, 2), by the backward recurrence
+    if nmax >= 2:
+        t_re, t_im = _tail_factor(np.minimum(x, nmax), nmax)
+        a_n, e_n = store[nmax]
+        # R = i^nmax a_nmax T, scaled by 2^-e_nmax
+        p_re, p_im = _dd_mul(t_re, a_n), _dd_mul(t_im, a_n)
+        zero: _DD = (np.zeros(size), np.zeros(size))
+        r_re, r_im = _add_power_of_i(zero, zero, p_re, nmax)
+        r_re, r_im = _add_power_of_i(r_re, r_im, p_im, nmax + 1)
+        e_prev = e_n
+        for m_ in range(nmax, 1, -1):
+            if m_ < nmax:
+                a_m, e_m = store[m_]
+                shift = e_prev - e_m
+                r_re = _dd_ldexp(r_re, shift)
+                r_im = _dd_ldexp(r_im, shift)
+                r_re, r_im = _add_power_of_i(r_re, r_im, a_m, m_)
+                e_prev = e_m
+            use = m_ >= x
+            r_re = (np.where(use, r_re[0], 0.0), np.where(use, r_re[1], 0.0))
+            r_im = (np.where(use, r_im[0], 0.0), np.where(use, r_im[1], 0.0))
+            val = _ldexp_out(_dd_abs_to_float(r_re, r_im), e_prev)
+            out[:, m_] = np.where(use, val, out[:, m_])
+    return out
+
+
+# --- public functions ----------------------------------------------------------------------------
+
+
+def _check_norm(norm: Any) -> Norm:
+    if not isinstance(norm, str) or norm not in _NORMS:
+        msg = f"norm must be one of 'spectral', 'fro'; got {describe(norm)}"
+        raise ValueError(msg)
+    return "fro" if norm == "fro" else "spectral"
+
+
+def _apply_norm(spectral: _F64, terms: _I64 | int, norm: Norm) -> _F64:
+    if norm == "spectral":
+        return spectral
+    return np.where(np.asarray(terms) == 0, math.sqrt(3.0), math.sqrt(2.0) * spectral)
+
+
+def _as_result(values: _F64, like: _FloatArray) -> _FloatArray:
+    with np.errstate(over="ignore", under="ignore"):
+        return np.asarray(values.astype(like.dtype, copy=False))
+
+
+def truncation_error(
+    phi: ArrayLike, terms: int, norm: Norm = "spectral", *, every: bool = False
+) -> _FloatArray:
+    r"""The exact truncation error $\|e^{\phi[\mathbf n]_\times} - S_N(\phi[\mathbf n]_\times)\|$.
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$, any shape. The error depends on $|\phi|$ only (and not on the axis).
+    terms : int
+        $N \ge 0$, the number of terms kept (powers $k < N$), as in
+        :func:`rodrigues.series.expm_series`.
+    norm : {"spectral", "fro"}
+        The matrix norm: ``"spectral"`` (the 2-norm, largest singular value) or ``"fro"``
+        (Frobenius).
+    every : bool
+        If true, return the errors for every number of terms $0, 1, \dots, N$ at once, along
+        a new last axis (one pass, cheaper than $N + 1$ calls).
+
+    Returns
+    -------
+    numpy.ndarray
+        The errors, shape of ``phi`` (with ``every``: ``phi.shape + (N + 1,)``), in the dtype
+        of ``phi`` (``float64`` for integers). Values too large for the dtype are ``inf``;
+        values below its range underflow to subnormals or 0, as the exact value rounds.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite, ``terms`` is negative, or ``norm`` is not one of the two
+        names.
+
+    Notes
+    -----
+    This evaluates \eqref{eq:truncation-error},
+    $\|E_N\|_2 = |r_N(i\phi)| = |e^{i\phi} - \sum_{k<N} (i\phi)^k / k!|$, and, for
+    ``norm="fro"``, \eqref{eq:frobenius-error}, $\|E_N\|_F = \sqrt 2\,|r_N(i\phi)|$ for
+    $N \ge 1$. (The module docstring derives both from the eigenvalues $0, \pm i$ of the
+    normal matrix $[\mathbf n]_\times$.) For $N = 0$ the "error" is the rotation itself:
+    1 in the spectral norm and $\sqrt 3$ in the Frobenius norm.
+
+    The value is the exact one for the given ``float64`` $\phi$, rounded once: the measured
+    relative error against a 60-digit mpmath evaluation is below one ulp for $N \le 200$,
+    $|\phi| \le 100$ and down to underflow. Subtracting the float64 partial sum from
+    $e^{i\phi}$ would instead lose everything below about $\varepsilon$ times the largest
+    term. The computation has three regimes:
+
+    * $N = 0$ and $N = 1$: $1$ and $|e^{i\phi} - 1| = 2|\sin(\phi/2)|$, in closed form.
+    * $N < |\phi|$: $e^{i\phi} - S_N(i\phi)$ accumulated directly; the terms grow towards
+      the last one kept and the difference is at least about that last term (its smallest
+      value over $2 \le N < |\phi|$ is $1.79$), so there is little cancellation.
+    * $N \ge |\phi|$: $r_N(i\phi) = \frac{(i\phi)^N}{N!} \sum_{j \ge 0}
+      \frac{(i\phi)^j N!}{(N+j)!}$, the tail summed with decreasing terms until what is
+      left is below $2^{-110}$ of the sum.
+
+    Both sums, and the factor $\phi^N/N!$, are carried in double-double arithmetic with a
+    separate binary exponent, so neither cancellation nor the $N$ roundings of the
+    product show, and nothing overflows before the final rounding. ``float32`` input is
+    evaluated in this way too and rounded once to ``float32``. The cost is $O(N)$ vector
+    operations plus the length of the tail (about $\sqrt{N}$ terms when $N \approx \phi$).
+
+    References
+    ----------
+    .. [1] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+       matrix, twenty-five years later", SIAM Review 45(1):3-49, 2003, section 2.
+    .. [2] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+       theorem 4.8 (the remainder of a matrix power series) and section 10.3.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.error import truncation_error
+    >>> float(truncation_error(np.pi, 1))        # |e^{i pi} - 1| = 2
+    2.0
+    >>> float(truncation_error(1.0, 2))           # |e^i - 1 - i|
+    0.4862647618817629
+    >>> float(truncation_error(1e-100, 3))        # phi^3/3!, where 1 - cos cancels fully
+    1.6666666666666667e-301
+    >>> truncation_error(2.0, 3, every=True)      # N = 0, 1, 2, 3
+    array([1.        , 1.68294197, 1.78748537, 1.2371405 ])
+    >>> float(truncation_error(0.5, 4, norm="fro") / truncation_error(0.5, 4))
+    1.4142135623730951
+    """
+    x_in = as_real_array(phi, "phi")
+    n_terms = as_terms(terms)
+    which = _check_norm(norm)
+    x = np.abs(x_in.astype(np.float64)).ravel()
+    values = _remainder_moduli(x, n_terms, every)
+    if every:
+        values = values.reshape((*x_in.shape, n_terms + 1))
+        values = _apply_norm(values, np.arange(n_terms + 1), which)
+    else:
+        values = _apply_norm(values.reshape(x_in.shape), n_terms, which)
+    return _as_result(values, x_in)
+
+
+def _log_power_over_factorial(x: _F64, n: _I64) -> _F64:
+    """log(x^n / n!) in float64 (about 1e-15 relative; used for sizes, not for results)."""
+    lg = np.array([math.lgamma(float(k) + 1.0) for k in n.ravel()]).reshape(n.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(n == 0, 0.0, n * np.log(x) - lg)
+
+
+def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
+    r"""The Lagrange bound $|\phi|^N / N!$ on the truncation error (spectral norm).
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$, any shape.
+    terms : int
+        $N \ge 0$, the number of terms kept.
+
+    Returns
+    -------
+    numpy.ndarray
+        $|\phi|^N/N!$, shape and dtype of ``phi`` (``float64`` for integers); ``inf`` if it
+        exceeds the dtype's range, subnormal or 0 below it. $N = 0$ gives 1.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite or ``terms`` is negative.
+
+    Notes
+    -----
+    This is \eqref{eq:lagrange-bound}. From the integral form of the remainder,
+    $r_N(z) = \frac{z^N}{(N-1)!}\int_0^1 (1-t)^{N-1} e^{tz}\,dt$, and $|e^{ti\phi}| = 1$,
+    so $\|E_N\|_2 = |r_N(i\phi)| \le |\phi|^N/N!$ for $N \ge 1$ (Lagrange's form of the
+    remainder of $\cos$ and $\sin$ gives the same bound for each coefficient). For
+    $N < |\phi|$ the bound is far from the truth (it grows with $N$ while the error
+    stays near the largest term), for $N \gg |\phi|$ it is sharp: the ratio tends to 1.
+    The product $\prod_{k \le N} |\phi|/k$ is formed in double-double with a separate
+    exponent, so it is correctly rounded to about one ulp with no intermediate overflow.
+
+    Examples
+    --------
+    >>> from rodrigues.error import lagrange_bound, truncation_error
+    >>> float(lagrange_bound(2.0, 3))        # 2^3 / 3!
+    1.3333333333333333
+    >>> float(lagrange_bound(100.0, 200))    # 100^200 / 200!, no overflow on the way
+    1.2679769534809625e+25
+    >>> bool(truncation_error(2.0, 3) <= lagrange_bound(2.0, 3))
+    True
+    """
+    x_in = as_real_array(phi, "phi")
+    n_terms = as_terms(terms)
+    x = np.abs(x_in.astype(np.float64)).ravel()
+    mx, ex = np.frexp(x)
+    a: _DD = (np.ones(x.shape), np.zeros(x.shape))
+    big_e = np.zeros(x.shape, dtype=np.int64)
+    for k in range(1, n_terms + 1):
+        a = _dd_div_d(_dd_mul_d(a, mx), float(k))
+        d = np.frexp(a[0])[1].astype(np.int64)
+        a = _dd_ldexp(a, -d)
+        big_e = big_e + ex + d
+    values = _ldexp_out(a[0] + a[1], big_e).reshape(x_in.shape)
+    return _as_result(values, x_in)
+
+
+def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray[np.int64]:
+    r"""The number of terms from which on the series is within ``tol`` of the rotation.
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$, any shape.
+    tol : float
+        The tolerance, a finite number $> 0$ (an absolute error; the rotation has norm 1).
+    norm : {"spectral", "fro"}
+        The matrix norm the error is measured in.
+
+    Returns
+    -------
+    numpy.ndarray of int64
+        For each angle, the smallest $N$ such that ``truncation_error(phi, M, norm) <= tol``
+        for every $M \ge N$; shape of ``phi``.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` or ``tol`` is not real numeric data.
+    ValueError
+        If ``phi`` is not finite, ``tol`` is not a finite positive number, or ``norm`` is
+        not one of the two names.
+
+    Notes
+    -----
+    This is \eqref{eq:terms-needed}, computed from the exact errors of
+    :func:`truncation_error`, not from the bound \eqref{eq:lagrange-bound} (which would
+    overestimate $N$ by one or two for small angles and by more for large ones). For
+    $N \ge |\phi|$ the error decreases with $N$ (checked on a grid of 20001 angles in
+    $(0, 100]$ and $N \le 260$), so this is the smallest $N$ with
+    error $\le$ ``tol``, and ``error(N) <= tol < error(N - 1)``. It is stated "from which
+    on" because below $|\phi|$ the error is not monotone: $N = 0$ has error 1 for every
+    angle, and at $\phi = 2\pi$ the single term $I$ is exact while $N = 2, 3, \dots$ are
+    not; such isolated early hits are not convergence and are skipped. The search runs to
+    the first $N \ge |\phi|$ with $|\phi|^N/N! \le$ ``tol`` (beyond which every error is
+    within ``tol`` by the bound) and takes one pass of :func:`truncation_error` with
+    ``every=True``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.error import terms_needed, truncation_error
+    >>> terms_needed([0.1, 1.0, np.pi, 10.0], 1e-15)
+    array([10, 18, 28, 51])
+    >>> n = int(terms_needed(np.pi, 1e-15))
+    >>> bool(truncation_error(np.pi, n) <= 1e-15 < truncation_error(np.pi, n - 1))
+    True
+    """
+    x_in = as_real_array(phi, "phi")
+    which = _check_norm(norm)
+    t = as_real_array(tol, "tol")
+    if t.ndim != 0:
+        msg = f"tol must be a scalar; got {describe(tol)}"
+        raise ValueError(msg)
+    tol_f = float(t)
+    if not tol_f > 0:
+        msg = f"tol must be > 0; got {tol_f!r}"
+        raise ValueError(msg)
+    x = np.abs(x_in.astype(np.float64)).ravel()
+    if x.size == 0:
+        return np.zeros(x_in.shape, dtype=np.int64)
+    # In the Frobenius norm the error is sqrt(2) times larger (N >= 1): compare with tol/sqrt 2.
+    tol_spec = tol_f / math.sqrt(2.0) if which == "fro" else tol_f
+    # upper end of the search: first N >= |phi| whose Lagrange bound is below tol_spec (with a
+    # margin of 1e-6 in the logarithm against the rounding of the logs)
+    n = np.maximum(np.ceil(x), 1.0).astype(np.int64)
+    log_tol = math.log(tol_spec) - 1e-6
+    log_b = _log_power_over_factorial(x, n)
+    while True:
+        over = log_b > log_tol
+        if not over.any():
+            break
+        n = np.where(over, n + 1, n)
+        with np.errstate(divide="ignore"):
+            log_b = np.where(over, log_b + np.log(x) - np.log(n.astype(np.float64)), log_b)
+    nmax = int(n.max())
+    errs = truncation_error(x, nmax, which, every=True)
+    bad = errs > tol_f
+    # last M whose error exceeds tol, plus one (0 when none does)
+    last = np.where(bad.any(axis=-1), nmax + 1 - np.argmax(bad[:, ::-1], axis=-1), 0)
+    return last.astype(np.int64).reshape(x_in.shape)
+
+
+def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -> _FloatArray:
+    r"""A model of the rounding error of the summed series, $c\,\varepsilon\max_{k<N}\phi^k/k!$.
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$, any shape.
+    terms : int
+        $N \ge 0$, the number of terms summed.
+    eps : float, optional
+        The unit of rounding $\varepsilon$. By default the machine epsilon of ``phi``'s
+        dtype ($2^{-52}$ for ``float64`` and integers, $2^{-23}$ for ``float32``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The modelled error (spectral norm), shape and dtype of ``phi``; 0 for $N = 0$.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` or ``eps`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite, ``eps`` is not a finite positive number, or ``terms`` is
+        negative.
+
+    Notes
+    -----
+    This is \eqref{eq:rounding-model}, a model and not a bound: recursive summation of
+    terms as large as $T = \max_{k<N} |\phi|^k/k!$ makes rounding errors of about
+    $\varepsilon T$ in the partial sums near the largest term, and when the terms later
+    cancel down to a result of size 1 that absolute error stays. The largest term is at
+    $k = \lfloor|\phi|\rfloor$ once $N > |\phi|$ (about $e^{|\phi|}/\sqrt{2\pi|\phi|}$), so
+    the modelled error reaches 1 near $|\phi| \approx 38.6$, whatever the number of terms.
+    The constant is $c = 1$ (``ROUNDING_MODEL_CONSTANT``): over $\phi \in [0.1, 40]$ the
+    spectral norm of the error of ``expm_series(hat(omega), N)`` against the exact
+    truncated series (high-precision
+    :func:`rodrigues.reference.expm_series_reference`), with $N$ large enough that the
+    truncation is negligible, was between 0.06 and 1.4 times this model for 60 angles
+    (geometric mean 0.64), and between 0.35 and 1.4 for $\phi \ge 5$, where the large
+    terms dominate (below $\phi \approx 1$ the error is a fraction of one rounding and
+    the model, $\varepsilon$, is an upper estimate). The test suite checks the factor
+    $[1/20, 4]$ over $[0.1, 40]$ and $[1/4, 2]$ for $\phi \ge 5$. The same constant fits
+    ``float32`` with its own $\varepsilon = 2^{-23}$ (ratios 0.3 to 1.3 over 20 angles in
+    $[0.1, 20]$). The actual error
+    fluctuates with the rounding of the individual terms: read the model as an order of
+    magnitude.
+
+    References
+    ----------
+    .. [1] N. J. Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., SIAM,
+       2002, section 4.2 (recursive summation).
+    .. [2] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+       matrix, twenty-five years later", SIAM Review 45(1):3-49, 2003, section 2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.error import rounding_error_model
+    >>> float(rounding_error_model(0.5, 20)) == float(np.finfo(float).eps)   # largest term 1
+    True
+    >>> float(rounding_error_model(30.0, 100)) > 1e-4    # eps * 30^30/30!
+    True
+    """
+    x_in = as_real_array(phi, "phi")
+    n_terms = as_terms(terms)
+    if eps is None:
+        eps_f = float(np.finfo(x_in.dtype).eps)
+    else:
+        e = as_real_array(eps, "eps")
+        if e.ndim != 0:
+            msg = f"eps must be a scalar; got {describe(eps)}"
+            raise ValueError(msg)
+        eps_f = float(e)
+        if not eps_f > 0:
+            msg = f"eps must be > 0; got {eps_f!r}"
+            raise ValueError(msg)
+    x = np.abs(x_in.astype(np.float64))
+    if n_terms == 0:
+        return _as_result(np.zeros(x.shape), x_in)
+    # phi^k/k! grows while k < phi: its maximum over k < N is at k = min(N - 1, floor(phi))
+    k = np.minimum(n_terms - 1, np.floor(x)).astype(np.int64)
+    with np.errstate(over="ignore"):
+        largest = np.exp(_log_power_over_factorial(np.where(k == 0, 1.0, x), k))
+        values = ROUNDING_MODEL_CONSTANT * eps_f * largest
+    return _as_result(values, x_in)

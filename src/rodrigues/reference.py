@@ -1,0 +1,515 @@
+r"""High-precision references (mpmath) for tests and figures.
+
+Each function takes ``float64`` input, reads every entry as the exact binary number it is,
+evaluates the mathematical object in ``dps`` significant decimal digits (60 by default) with
+mpmath, and returns the result rounded to the nearest ``float64`` (subnormals included). So
+the returned array is the correctly rounded exact value, except in the rare case where the
+exact value lies within about $10^{-\text{dps}}$ (relative) of a rounding boundary. With
+``as_mpmath=True`` the high-precision values themselves are returned, in a numpy array of
+dtype ``object`` holding ``mpmath.mpf`` (or ``mpc``) numbers, for tests that need more than
+``float64`` (for example to measure an error that is itself below ``float64``'s resolution).
+
+The functions loop over the batch in Python, at roughly a millisecond per vector or matrix:
+they are references, not fast paths.
+
+mpmath is an optional dependency (the ``reference`` extra); it is imported when a function is
+called, and a missing install raises an :class:`ImportError` saying how to get it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from rodrigues._validation import as_real_array, as_terms
+from rodrigues.error import _check_norm
+
+__all__ = [
+    "euler_series_reference",
+    "exp_reference",
+    "expm_series_reference",
+    "log_reference",
+    "truncation_error_reference",
+]
+
+Norm = Literal["spectral", "fro"]
+
+
+def _mpmath() -> Any:
+    try:
+        import mpmath  # noqa: PLC0415  (optional dependency, imported on use)
+    except ImportError as exc:
+        msg = (
+            "rodrigues.reference needs mpmath, which is not installed; install the "
+            "'reference' extra: pip install 'rodrigues[reference]' (or pip install mpmath)"
+        )
+        raise ImportError(msg) from exc
+    return mpmath
+
+
+def _check_dps(dps: Any) -> int:
+    if isinstance(dps, (bool, np.bool_)):
+        msg = f"dps must be an integer >= 20; got {dps!r}"
+        raise TypeError(msg)
+    value = as_terms(dps, "dps")
+    if value < 20:
+        msg = f"dps must be an integer >= 20 (digits beyond float64's 17); got {value}"
+        raise ValueError(msg)
+    return value
+
+
+@contextmanager
+def _precision(mp: Any, dps: int) -> Iterator[None]:
+    with mp.workdps(dps):
+        yield
+
+
+def _to_float(mp: Any, x: Any) -> float:
+    """Round an mpf to the nearest float64, subnormals included (a single rounding)."""
+    if not mp.isfinite(x):
+        return float(x)
+    if x == 0:
+        return 0.0
+    if abs(x) < mp.ldexp(1, -1022):
+        # below the normal range the spacing is 2^-1074: round x 2^1074 to an integer
+        with mp.workprec(2 * int(mp.mp.prec) + 64):
+            n = int(mp.nint(x * mp.ldexp(1, 1074)))
+        return math.ldexp(n, -1074)
+    with mp.workprec(53):
+        return float(+x)  # mpmath's default rounding is to nearest
+
+
+def _out(mp: Any, values: NDArray[Any], as_mpmath: bool, complex_: bool = False) -> NDArray[Any]:
+    if as_mpmath:
+        return values
+    flat = values.ravel()
+    if complex_:
+        res = np.array(
+            [complex(_to_float(mp, v.real), _to_float(mp, v.imag)) for v in flat],
+            dtype=np.complex128,
+        )
+    else:
+        res = np.array([_to_float(mp, v) for v in flat], dtype=np.float64)
+    return res.reshape(values.shape)
+
+
+def _hat_mp(mp: Any, w: list[Any]) -> Any:
+    x, y, z = w
+    return mp.matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+
+
+def _matrix_to_object(m: Any, n: int) -> NDArray[Any]:
+    out = np.empty((n, n), dtype=object)
+    for i in range(n):
+        for j in range(n):
+            out[i, j] = m[i, j]
+    return out
+
+
+def exp_reference(omega: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> NDArray[Any]:
+    r"""The rotation $e^{[\boldsymbol\omega]_\times}$ in high precision, by Rodrigues' formula.
+
+    Parameters
+    ----------
+    omega : array_like, shape (..., 3)
+        Rotation vectors, read exactly.
+    dps : int
+        Working precision in significant decimal digits (at least 20).
+    as_mpmath : bool
+        Return the mpmath numbers (dtype ``object``) instead of rounding to ``float64``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
+        \frac{2\sin^2(\phi/2)}{\phi^2}[\boldsymbol\omega]_\times^2$ with
+        $\phi = \|\boldsymbol\omega\|$ (and $I$ at $\boldsymbol\omega = 0$), correctly
+        rounded to ``float64``.
+
+    Raises
+    ------
+    ImportError
+        If mpmath is not installed.
+    TypeError, ValueError
+        For input that is not a finite real array of shape ``(..., 3)``, or a bad ``dps``.
+
+    Notes
+    -----
+    This is \eqref{eq:rodrigues-omega}, with $1 - \cos\phi$ written as $2\sin^2(\phi/2)$,
+    \eqref{eq:half-angle}, so that no digits cancel even for $\phi$ far below
+    $10^{-\text{dps}}$. The norm $\phi$ is irrational in general; it is carried in the
+    working precision like everything else.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.reference import exp_reference
+    >>> R = exp_reference([0.0, 0.0, np.pi / 2])
+    >>> np.round(R, 15) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    mp = _mpmath()
+    w = as_real_array(omega, "omega", trailing=(3,)).astype(np.float64)
+    digits = _check_dps(dps)
+    batch = w.shape[:-1]
+    out = np.empty((*batch, 3, 3), dtype=object)
+    with _precision(mp, digits):
+        for idx in np.ndindex(batch):
+            v = [mp.mpf(float(c)) for c in w[idx]]
+            phi = mp.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+            if phi == 0:
+                r = mp.eye(3)
+            else:
+                k = _hat_mp(mp, v)
+                a = mp.sin(phi) / phi
+                b = 2 * (mp.sin(phi / 2) / phi) ** 2
+                r = mp.eye(3) + a * k + b * (k * k)
+            out[idx] = _matrix_to_object(r, 3)
+        return _out(mp, out, as_mpmath)
+
+
+def _polar_rotation(mp: Any, a: Any, digits: int, where: tuple[int, ...]) -> Any:
+    """The orthogonal polar factor of a 3x3 mp matrix with det > 0, by scaled Newton."""
+    det = mp.det(a)
+    if not det > 0:
+        idx = f" at index {where}" if where else ""
+        msg = (
+            "R must be a rotation or close to one (positive determinant); "
+            f"got det(R) = {float(det):.6g}{idx}"
+        )
+        raise ValueError(msg)
+    q = a
+    tol = mp.mpf(10) ** (-digits)
+    for _ in range(200):
+        # Newton's iteration for the polar factor with Higham's determinant scaling:
+        # Q <- (g Q + (g Q)^{-T}) / 2, g = |det Q|^{-1/3}; quadratic convergence.
+        g = abs(mp.det(q)) ** (mp.mpf(-1) / 3)
+        new = (g * q + mp.inverse(g * q).T) / 2
+        diff = mp.mnorm(new - q, 1)
+        q = new
+        if diff <= tol:
+            break
+    return q
+
+
+def log_reference(R: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> NDArray[Any]:
+    r"""The rotation vector $\boldsymbol\omega$ with $e^{[\boldsymbol\omega]_\times} = R$ (mpmath).
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices, read exactly. A ``float64`` matrix is at best a rotation to
+        within rounding; see Returns for what is computed.
+    dps : int
+        Working precision in significant decimal digits (at least 20).
+    as_mpmath : bool
+        Return the mpmath numbers (dtype ``object``) instead of rounding to ``float64``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        The principal logarithm $\boldsymbol\omega = \phi\mathbf n$, $0 \le \phi \le \pi$, of
+        the rotation $Q$ nearest to $R$: the orthogonal factor of the polar decomposition
+        $R = QH$, which is the rotation closest to $R$ in the Frobenius norm (and in every
+        orthogonally invariant norm). When $R$ is exactly a rotation, $Q = R$. For a
+        ``float64`` matrix within $\delta$ of orthogonal, $Q$ differs from $R$ by about
+        $\delta$, so any formula applied to $R$'s own entries agrees with this to
+        $O(\delta)$ only.
+
+    Raises
+    ------
+    ImportError
+        If mpmath is not installed.
+    TypeError, ValueError
+        For input that is not a finite real array of shape ``(..., 3, 3)``, a bad ``dps``,
+        or a matrix with $\det R \le 0$ (no rotation is near it in a meaningful sense).
+
+    Notes
+    -----
+    $Q$ comes from Newton's iteration $Q \leftarrow (\gamma Q + (\gamma Q)^{-T})/2$,
+    $\gamma = |\det Q|^{-1/3}$, run to the working precision [1]_. Then, on $Q$:
+    $\cos\phi = (\operatorname{tr} Q - 1)/2$ and
+    $\sin\phi = \|\operatorname{vee}(Q - Q^T)\|/2$, $\phi = \operatorname{atan2}(\sin\phi,
+    \cos\phi)$ (\eqref{eq:log-angle}); for $\phi \le \pi/2$,
+    $\boldsymbol\omega = \frac{\phi}{2\sin\phi}\operatorname{vee}(Q - Q^T)$
+    (\eqref{eq:log-axis}; $\boldsymbol\omega = 0$ when $Q = I$); for $\phi > \pi/2$ the axis
+    comes from the symmetric part, $\frac{Q + Q^T}{2} - \cos\phi\, I = (1 - \cos\phi)\,
+    \mathbf n\mathbf n^T$ (\eqref{eq:log-near-pi}), from its column with the largest
+    diagonal entry, with the sign that makes $\mathbf n \cdot \operatorname{vee}(Q - Q^T)
+    \ge 0$. At exactly $\phi = \pi$ both $\pm\pi\mathbf n$ are logarithms; the one whose
+    largest-magnitude component is positive is returned.
+
+    References
+    ----------
+    .. [1] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+       chapter 8 (the polar decomposition) and section 11 (the logarithm).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.reference import exp_reference, log_reference
+    >>> w = np.array([0.1, -0.7, 0.3])
+    >>> bool(np.allclose(log_reference(exp_reference(w)), w, rtol=1e-15, atol=0))
+    True
+    >>> log_reference(np.diag([-1.0, -1.0, 1.0]))   # a half turn about z
+    array([0.        , 0.        , 3.14159265])
+    """
+    mp = _mpmath()
+    r = as_real_array(R, "R", trailing=(3, 3)).astype(np.float64)
+    digits = _check_dps(dps)
+    batch = r.shape[:-2]
+    out = np.empty((*batch, 3), dtype=object)
+    with _precision(mp, digits + 10):
+        for idx in np.ndindex(batch):
+            a = mp.matrix([[mp.mpf(float(c)) for c in row] for row in r[idx]])
+            q = _polar_rotation(mp, a, digits + 5, idx)
+            skew = [q[2, 1] - q[1, 2], q[0, 2] - q[2, 0], q[1, 0] - q[0, 1]]  # 2 sin(phi) n
+            s = mp.sqrt(skew[0] ** 2 + skew[1] ** 2 + skew[2] ** 2) / 2
+            c = (q[0, 0] + q[1, 1] + q[2, 2] - 1) / 2
+            phi = mp.atan2(s, c)
+            if c >= 0:
+                if s == 0:
+                    w = [mp.mpf(0)] * 3
+                else:
+                    f = phi / (2 * s)
+                    w = [f * v for v in skew]
+            else:
+                b = [
+                    [(q[i, j] + q[j, i]) / 2 - (c if i == j else 0) for j in range(3)]
+                    for i in range(3)
+                ]
+                j = max(range(3), key=lambda i: b[i][i])
+                scale = mp.sqrt(b[j][j] * (1 - c))
+                n = [b[i][j] / scale for i in range(3)]
+                if sum(n[i] * skew[i] for i in range(3)) < 0:
+                    n = [-v for v in n]
+                w = [phi * v for v in n]
+            for i in range(3):
+                out[idx][i] = w[i]
+        return _out(mp, out, as_mpmath)
+
+
+def expm_series_reference(
+    A: ArrayLike, terms: int, dps: int = 60, *, as_mpmath: bool = False
+) -> NDArray[Any]:
+    r"""The truncated series $S_N(A) = \sum_{k<N} A^k/k!$ of the exact entries of ``A``.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., n, n)
+        Square matrices, read exactly.
+    terms : int
+        $N \ge 0$, the number of terms kept, as in :func:`rodrigues.series.expm_series`.
+    dps : int
+        Significant decimal digits wanted in the result (at least 20).
+    as_mpmath : bool
+        Return the mpmath numbers (dtype ``object``) instead of rounding to ``float64``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, n)
+        $S_N(A)$, correctly rounded to ``float64``: what
+        :func:`rodrigues.series.expm_series` would return without rounding errors. The
+        difference between the two is the rounding error of the ``float64`` summation,
+        \eqref{eq:rounding-model}.
+
+    Raises
+    ------
+    ImportError
+        If mpmath is not installed.
+    TypeError, ValueError
+        As for :func:`rodrigues.series.expm_series`, and for a bad ``dps``.
+
+    Notes
+    -----
+    This is \eqref{eq:expm-partial} in exact arithmetic. The terms can be as large as
+    $e^{\|A\|}$ before they cancel, so the sum is carried with $\|A\|_1/\ln 10$ extra digits
+    (the most that cancellation can take), leaving ``dps`` digits relative to the larger of
+    1 and the result.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues import hat
+    >>> from rodrigues.reference import expm_series_reference
+    >>> from rodrigues.series import expm_series
+    >>> A = hat([0.0, 0.0, 30.0])
+    >>> err = np.abs(expm_series(A, 120) - expm_series_reference(A, 120)).max()
+    >>> bool(1e-6 < err < 1e-2)    # float64 summation of terms up to ~1e12
+    True
+    """
+    mp = _mpmath()
+    a = as_real_array(A, "A", trailing=(-2, -2)).astype(np.float64)
+    n_terms = as_terms(terms)
+    digits = _check_dps(dps)
+    n = a.shape[-1]
+    batch = a.shape[:-2]
+    out = np.empty(a.shape, dtype=object)
+    for idx in np.ndindex(batch):
+        m = a[idx]
+        norm1 = float(np.abs(m).sum(axis=0).max()) if n else 0.0
+        with _precision(mp, digits + 5 + math.ceil(norm1 / math.log(10))):
+            am = mp.matrix([[mp.mpf(float(c)) for c in row] for row in m])
+            total = mp.zeros(n, n)
+            term = mp.eye(n)
+            for k in range(n_terms):
+                if k > 0:
+                    term = term * am / k
+                total += term
+            out[idx] = _matrix_to_object(total, n)
+    with _precision(mp, digits):
+        return _out(mp, out, as_mpmath)
+
+
+def euler_series_reference(
+    phi: ArrayLike, terms: int, dps: int = 60, *, as_mpmath: bool = False
+) -> NDArray[Any]:
+    r"""The partial sum $\sum_{k<N} (i\phi)^k/k!$ of the exact ``phi``, in high precision.
+
+    Parameters
+    ----------
+    phi : array_like
+        Real angles, read exactly, any shape.
+    terms : int
+        $N \ge 0$, the number of terms kept.
+    dps : int
+        Significant decimal digits wanted (at least 20).
+    as_mpmath : bool
+        Return ``mpmath.mpc`` numbers (dtype ``object``) instead of ``complex128``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The partial sums \eqref{eq:euler-partial}, real and imaginary parts each correctly
+        rounded to ``float64``.
+
+    Raises
+    ------
+    ImportError
+        If mpmath is not installed.
+    TypeError, ValueError
+        As for :func:`rodrigues.series.euler_series`, and for a bad ``dps``.
+
+    Examples
+    --------
+    >>> from rodrigues.reference import euler_series_reference
+    >>> complex(euler_series_reference(2.0, 3))
+    (-1+2j)
+    """
+    mp = _mpmath()
+    x = as_real_array(phi, "phi").astype(np.float64)
+    n_terms = as_terms(terms)
+    digits = _check_dps(dps)
+    out = np.empty(x.shape, dtype=object)
+    for idx in np.ndindex(x.shape):
+        xi = float(x[idx])
+        with _precision(mp, digits + 5 + math.ceil(abs(xi) / math.log(10))):
+            z = mp.mpc(0, xi)
+            total = mp.mpc(0)
+            term = mp.mpc(1)
+            for k in range(n_terms):
+                if k > 0:
+                    term = term * z / k
+                total += term
+            out[idx] = total
+    with _precision(mp, digits):
+        return _out(mp, out, as_mpmath, complex_=True)
+
+
+def _remainder_abs(mp: Any, x: float, n: int, digits: int) -> Any:
+    """|e^{ix} - sum_{k<n} (ix)^k/k!| to `digits` significant digits, by the direct difference
+    at a precision raised until the cancellation leaves enough digits."""
+    if n == 0:
+        return mp.mpf(1)
+    if x == 0:
+        return mp.mpf(0)
+    extra = 10 + math.ceil(abs(x) / math.log(10))  # the largest term is below e^|x|
+    # a result as small as |x|^n/n! (times ~0.7) needs that many more digits
+    log10_bound = (n * math.log(abs(x)) - math.lgamma(n + 1)) / math.log(10)
+    extra += max(0, math.ceil(-log10_bound))
+    while True:
+        with _precision(mp, digits + extra):
+            z = mp.mpc(0, x)
+            total = mp.mpc(0)
+            term = mp.mpc(1)
+            largest = mp.mpf(1)
+            for k in range(n):
+                if k > 0:
+                    term = term * z / k
+                    largest = max(largest, abs(term))
+                total += term
+            r = abs(mp.expj(x) - total)
+            # digits lost to cancellation: log10(largest / r); accept if enough are left
+            if r > 0 and mp.log10(largest / r) < extra - 5:
+                return +r
+        extra *= 2
+
+
+def truncation_error_reference(
+    phi: ArrayLike,
+    terms: int,
+    dps: int = 60,
+    norm: Norm = "spectral",
+    *,
+    as_mpmath: bool = False,
+) -> NDArray[Any]:
+    r"""The truncation error $|e^{i\phi} - \sum_{k<N}(i\phi)^k/k!|$ (times $\sqrt 2$ for "fro").
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles, read exactly, any shape.
+    terms : int
+        $N \ge 0$.
+    dps : int
+        Significant decimal digits wanted (at least 20).
+    norm : {"spectral", "fro"}
+        As in :func:`rodrigues.error.truncation_error`.
+    as_mpmath : bool
+        Return ``mpmath.mpf`` numbers (dtype ``object``) instead of ``float64``.
+
+    Returns
+    -------
+    numpy.ndarray
+        \eqref{eq:truncation-error} (or \eqref{eq:frobenius-error}), correctly rounded.
+
+    Raises
+    ------
+    ImportError
+        If mpmath is not installed.
+    TypeError, ValueError
+        As for :func:`rodrigues.error.truncation_error`, and for a bad ``dps``.
+
+    Notes
+    -----
+    An independent evaluation for testing :func:`rodrigues.error.truncation_error`: the
+    plain difference of $e^{i\phi}$ and the partial sum, in a working precision that is
+    raised until the digits lost to cancellation (measured, as $\log_{10}$ of the largest
+    term over the result) leave ``dps`` of them.
+
+    Examples
+    --------
+    >>> from rodrigues.reference import truncation_error_reference
+    >>> float(truncation_error_reference(1e-100, 3))
+    1.6666666666666667e-301
+    """
+    mp = _mpmath()
+    x = as_real_array(phi, "phi").astype(np.float64)
+    n_terms = as_terms(terms)
+    digits = _check_dps(dps)
+    which = _check_norm(norm)
+    out = np.empty(x.shape, dtype=object)
+    with _precision(mp, digits):
+        for idx in np.ndindex(x.shape):
+            r = _remainder_abs(mp, abs(float(x[idx])), n_terms, digits)
+            if which == "fro":
+                r = mp.sqrt(3) if n_terms == 0 else mp.sqrt(2) * r
+            out[idx] = r
+        return _out(mp, out, as_mpmath)

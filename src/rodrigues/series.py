@@ -1,0 +1,408 @@
+r"""Truncated exponential series: of a matrix, of $\sin$ and $1 - \cos$, and of $e^{i\phi}$.
+
+Everything here sums the series *as written*, term after term, in the working precision.
+That is deliberate: these functions are the objects the site studies, including how the
+plain summation loses accuracy in floating point once the terms grow large (the "hump" of
+the chapter on floating point). Nothing is scaled and squared, reordered or compensated; for
+an accurate rotation matrix use :func:`rodrigues.exp` (Rodrigues' formula), and for the exact
+size of the truncation error use :func:`rodrigues.error.truncation_error`.
+
+The meaning of ``terms`` is the same everywhere: with $N$ = ``terms``, the powers
+$k = 0, 1, \dots, N - 1$ of the exponential series are kept. So ``expm_series(A, 0)`` is the
+empty sum (the zero matrix), ``expm_series(A, 1)`` is $I$, ``sin_series(phi, N)`` keeps the odd
+$k < N$ and ``one_minus_cos_series(phi, N)`` the even $2 \le k < N$, which makes
+``regrouped_series(omega, N)`` equal to ``expm_series(hat(omega), N)`` in exact arithmetic.
+
+Dtypes follow :mod:`rodrigues._validation`: ``float64`` and ``float32`` input is summed in its
+own precision and returned in the same dtype (the complex results of :func:`euler_series` are
+``complex128`` and ``complex64``), integers are promoted to ``float64``. When a term
+overflows, the result holds infinities or NaNs and numpy warns, as for any float computation
+whose value leaves the range.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from rodrigues._validation import as_real_array, as_terms
+from rodrigues.cross import hat
+
+__all__ = [
+    "euler_partial_sums",
+    "euler_series",
+    "expm_series",
+    "one_minus_cos_series",
+    "regrouped_series",
+    "sin_series",
+]
+
+_FloatArray = NDArray[np.floating[Any]]
+_ComplexArray = NDArray[np.complexfloating[Any, Any]]
+
+
+def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
+    r"""The truncated Taylor series $S_N(A) = \sum_{k=0}^{N-1} A^k / k!$ of $e^A$.
+
+    Parameters
+    ----------
+    A : array_like, shape (..., n, n)
+        Square matrices of any size $n$, any leading batch shape.
+    terms : int
+        $N \ge 0$, the number of terms kept: the powers $k = 0, \dots, N - 1$.
+        ``terms=0`` is the empty sum, the zero matrix; ``terms=1`` is $I$.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., n, n)
+        $S_N(A)$ in the dtype of ``A`` (``float64`` for integer input).
+
+    Raises
+    ------
+    TypeError
+        If ``A`` is not real numeric data, or ``terms`` is not an integer (booleans and
+        floats are refused).
+    ValueError
+        If ``A`` is not a (batch of) square matrices or is not finite, or ``terms`` is
+        negative.
+
+    Notes
+    -----
+    This is the partial sum \eqref{eq:expm-partial} of the series \eqref{eq:expm-series}.
+    It is computed by the naive recurrence
+
+    $T_0 = I, \qquad T_k = T_{k-1} A / k, \qquad S_N = T_0 + T_1 + \dots + T_{N-1},$
+
+    one matrix product and one division per term, accumulated left to right in the working
+    precision. No scaling and squaring is done, on purpose: in ``float64`` the rounding
+    error of each addition is of the order of $\varepsilon$ times the largest partial sum,
+    so when the terms first grow (for $\|A\| \gg 1$ the largest is about
+    $\|A\|^{k}/k!$ at $k \approx \|A\|$) and then cancel, the result keeps an absolute error
+    of about $\varepsilon \max_k \|A\|^k / k!$ however many terms are added. This is the
+    behaviour \eqref{eq:rounding-model} describes and the reason Moler and Van Loan list the
+    plain Taylor series among the "dubious" ways [1]_; production codes scale the matrix
+    first [2]_ [3]_. Each term costs one $n \times n$ product, so the cost is
+    $O(N n^3)$ per matrix.
+
+    References
+    ----------
+    .. [1] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+       matrix", SIAM Review 20(4):801-836, 1978; "... twenty-five years later", SIAM Review
+       45(1):3-49, 2003, section 2 (Taylor series).
+    .. [2] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+       chapter 10.
+    .. [3] A. H. Al-Mohy and N. J. Higham, "A new scaling and squaring algorithm for the
+       matrix exponential", SIAM J. Matrix Anal. Appl. 31(3):970-989, 2009.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.series import expm_series
+    >>> expm_series(np.zeros((2, 2)), 0)
+    array([[0., 0.],
+           [0., 0.]])
+    >>> expm_series([[0.0, 1.0], [0.0, 0.0]], 5)   # nilpotent: e^A = I + A exactly
+    array([[1., 1.],
+           [0., 1.]])
+    >>> A = np.array([[0.0, -1.0], [1.0, 0.0]])    # e^A turns the plane by 1 radian
+    >>> bool(np.allclose(expm_series(A, 20), [[np.cos(1), -np.sin(1)],
+    ...                                       [np.sin(1), np.cos(1)]]))
+    True
+    """
+    a = as_real_array(A, "A", trailing=(-2, -2))
+    n_terms = as_terms(terms)
+    total = np.zeros(a.shape, dtype=a.dtype)
+    if n_terms == 0:
+        return total
+    term = np.broadcast_to(np.eye(a.shape[-1], dtype=a.dtype), a.shape).copy()
+    total += term
+    for k in range(1, n_terms):
+        term = (term @ a) / a.dtype.type(k)
+        total += term
+    return total
+
+
+def _phi_array(phi: ArrayLike) -> _FloatArray:
+    return as_real_array(phi, "phi")
+
+
+def _scalar_terms(phi: _FloatArray, n_terms: int) -> list[_FloatArray]:
+    """The unsigned terms phi^k / k!, k = 0..n_terms-1, by t_k = t_{k-1} phi / k."""
+    out: list[_FloatArray] = []
+    term = np.ones(phi.shape, dtype=phi.dtype)
+    for k in range(n_terms):
+        if k > 0:
+            term = term * phi / phi.dtype.type(k)
+        out.append(term)
+    return out
+
+
+def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
+    r"""The partial sum $s_N(\phi) = \sum_{k < N,\ k \text{ odd}} (-1)^{(k-1)/2} \phi^k / k!$.
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$ (any real values, any shape).
+    terms : int
+        $N \ge 0$: the odd powers $k < N$ are kept, so $s_0 = s_1 = 0$, $s_2 = s_3 = \phi$,
+        $s_4 = s_5 = \phi - \phi^3/6$, ...
+
+    Returns
+    -------
+    numpy.ndarray
+        $s_N(\phi)$, same shape and dtype as ``phi`` (0-d for a scalar).
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite or ``terms`` is negative.
+
+    Notes
+    -----
+    This is \eqref{eq:sin-partial}: the coefficient of $[\mathbf n]_\times$ once the powers
+    of $[\mathbf n]_\times$ in $S_N(\phi[\mathbf n]_\times)$ are regrouped,
+    \eqref{eq:regrouped}. It is also the imaginary part of :func:`euler_series`. The terms
+    $\phi^k/k!$ are formed by the recurrence $t_k = t_{k-1}\phi/k$ and added in increasing
+    $k$, in the working precision.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.series import sin_series
+    >>> sin_series([0.5, 1.0], 4)       # phi - phi^3/6
+    array([0.47916667, 0.83333333])
+    >>> bool(abs(sin_series(1.0, 30) - np.sin(1.0)) < 1e-15)
+    True
+    """
+    x = _phi_array(phi)
+    n_terms = as_terms(terms)
+    total = np.zeros(x.shape, dtype=x.dtype)
+    for k, t in enumerate(_scalar_terms(x, n_terms)):
+        if k % 2 == 1:
+            total = total + t if k % 4 == 1 else total - t
+    return np.asarray(total)
+
+
+def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
+    r"""The partial sum $c_N(\phi) = \sum_{2 \le k < N,\ k \text{ even}} (-1)^{k/2+1}\phi^k/k!$.
+
+    Parameters
+    ----------
+    phi : array_like
+        Angles $\phi$ (any real values, any shape).
+    terms : int
+        $N \ge 0$: the even powers $2 \le k < N$ are kept, so $c_0 = c_1 = c_2 = 0$,
+        $c_3 = c_4 = \phi^2/2$, $c_5 = c_6 = \phi^2/2 - \phi^4/24$, ...
+
+    Returns
+    -------
+    numpy.ndarray
+        $c_N(\phi)$, same shape and dtype as ``phi`` (0-d for a scalar).
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite or ``terms`` is negative.
+
+    Notes
+    -----
+    This is \eqref{eq:cos-partial}, the partial sum of $1 - \cos\phi$: the coefficient of
+    $[\mathbf n]_\times^2$ in the regrouped series \eqref{eq:regrouped}. The $k = 0$ term
+    of $\cos$ is not part of it (it is the $I$ of the regrouped series), so
+    $1 - \operatorname{Re}\,$``euler_series(phi, N)`` equals $c_N(\phi)$ for $N \ge 1$.
+    Terms are formed by $t_k = t_{k-1}\phi/k$ and added in increasing $k$.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.series import one_minus_cos_series
+    >>> float(one_minus_cos_series(1.0, 5))     # 1/2 - 1/24
+    0.4583333333333333
+    >>> bool(abs(one_minus_cos_series(1.0, 30) - (1 - np.cos(1.0))) < 1e-15)
+    True
+    """
+    x = _phi_array(phi)
+    n_terms = as_terms(terms)
+    total = np.zeros(x.shape, dtype=x.dtype)
+    for k, t in enumerate(_scalar_terms(x, n_terms)):
+        if k >= 2 and k % 2 == 0:
+            total = total + t if k % 4 == 2 else total - t
+    return np.asarray(total)
+
+
+def _norm3(w: _FloatArray) -> _FloatArray:
+    """Euclidean norm over the last axis of length 3, without overflow or underflow."""
+    return np.hypot(np.hypot(w[..., 0], w[..., 1]), w[..., 2])
+
+
+def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
+    r"""The regrouped series $I + s_N(\phi)[\mathbf n]_\times + c_N(\phi)[\mathbf n]_\times^2$.
+
+    Parameters
+    ----------
+    omega : array_like, shape (..., 3)
+        Rotation vectors $\boldsymbol\omega = \phi\mathbf n$, any leading batch shape.
+    terms : int
+        $N \ge 0$, the number of terms of the exponential series kept (see
+        :func:`expm_series`). For $N = 0$ the result is the zero matrix (the $I$ is the
+        $k = 0$ term, kept only when $N \ge 1$).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        The matrices, in the dtype of ``omega`` (``float64`` for integers).
+
+    Raises
+    ------
+    TypeError
+        If ``omega`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``omega`` does not have shape ``(..., 3)``, is not finite, or ``terms`` is
+        negative.
+
+    Notes
+    -----
+    This is \eqref{eq:regrouped}. Since $[\mathbf n]_\times^3 = -[\mathbf n]_\times$
+    (\eqref{eq:n-cubed}), every power $k \ge 1$ of $\phi[\mathbf n]_\times$ is
+    $\pm\phi^k$ times $[\mathbf n]_\times$ (odd $k$) or $[\mathbf n]_\times^2$ (even $k$),
+    so in exact arithmetic the result equals ``expm_series(hat(omega), terms)``: the same
+    $N$ terms, grouped by the matrix they multiply. In floating point the two differ by
+    rounding only. Here $\phi = \|\boldsymbol\omega\|$ is computed with ``hypot`` (no
+    overflow or underflow), $\mathbf n = \boldsymbol\omega/\phi$, and $s_N$, $c_N$ come from
+    :func:`sin_series` and :func:`one_minus_cos_series`. At $\boldsymbol\omega = 0$ the axis
+    is undefined but $s_N(0) = c_N(0) = 0$, so the result is $I$ for $N \ge 1$.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues import hat
+    >>> from rodrigues.series import expm_series, regrouped_series
+    >>> omega = np.array([0.3, -0.2, 0.9])
+    >>> bool(np.allclose(regrouped_series(omega, 7), expm_series(hat(omega), 7),
+    ...                  rtol=0, atol=1e-15))
+    True
+    >>> regrouped_series([0.0, 0.0, 0.0], 3)
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
+    """
+    w = as_real_array(omega, "omega", trailing=(3,))
+    n_terms = as_terms(terms)
+    phi = _norm3(w)
+    s = sin_series(phi, n_terms)
+    c = one_minus_cos_series(phi, n_terms)
+    safe = np.where(phi > 0, phi, np.ones_like(phi))
+    axis = np.where((phi > 0)[..., None], w / safe[..., None], np.zeros_like(w))
+    k1 = hat(axis)
+    k2 = k1 @ k1
+    eye = np.eye(3, dtype=w.dtype) if n_terms >= 1 else np.zeros((3, 3), dtype=w.dtype)
+    return eye + s[..., None, None] * k1 + c[..., None, None] * k2
+
+
+def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
+    r"""The partial sum $\sum_{k=0}^{N-1} (i\phi)^k / k!$ of Euler's $e^{i\phi}$.
+
+    Parameters
+    ----------
+    phi : array_like
+        Real angles $\phi$, any shape.
+    terms : int
+        $N \ge 0$, the number of terms kept (powers $k = 0, \dots, N - 1$; $N = 0$ gives 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex partial sums, same shape as ``phi``: ``complex128`` for ``float64`` (and
+        integer) input, ``complex64`` for ``float32``.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite or ``terms`` is negative.
+
+    Notes
+    -----
+    This is \eqref{eq:euler-partial}. Its real part is $1 - c_N(\phi)$ (for $N \ge 1$) and
+    its imaginary part is $s_N(\phi)$, the two coefficients of the regrouped matrix series
+    \eqref{eq:regrouped}; the modulus of its difference from $e^{i\phi}$ is the spectral
+    norm of the matrix truncation error, \eqref{eq:truncation-error}. The terms are formed
+    by $t_k = t_{k-1}\, i\phi / k$ and added in increasing $k$. See
+    :func:`euler_partial_sums` for all partial sums at once.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.series import euler_series
+    >>> complex(euler_series(2.0, 3))     # 1 + 2i + (2i)^2/2
+    (-1+2j)
+    >>> bool(abs(euler_series(np.pi, 40) + 1) < 1e-14)
+    True
+    """
+    x = _phi_array(phi)
+    return _euler_sums(x, as_terms(terms), keep_all=False)
+
+
+def euler_partial_sums(phi: ArrayLike, terms: int) -> _ComplexArray:
+    r"""All the partial sums $S_0, S_1, \dots, S_N$ of Euler's series, in one array.
+
+    Parameters
+    ----------
+    phi : array_like
+        Real angles $\phi$, any shape.
+    terms : int
+        $N \ge 0$, the last number of terms.
+
+    Returns
+    -------
+    numpy.ndarray, shape ``phi.shape + (N + 1,)``
+        Entry ``[..., m]`` is $S_m = \sum_{k<m} (i\phi)^k/k!$, so entry 0 is 0, entry 1 is 1
+        and entry ``N`` is ``euler_series(phi, N)``. ``complex128`` for ``float64`` (and
+        integer) input, ``complex64`` for ``float32``.
+
+    Raises
+    ------
+    TypeError
+        If ``phi`` is not real numeric data or ``terms`` is not an integer.
+    ValueError
+        If ``phi`` is not finite or ``terms`` is negative.
+
+    Notes
+    -----
+    Consecutive partial sums of \eqref{eq:euler-partial} are the vertices of the polygonal
+    path from 0 to (near) $e^{i\phi}$ in the complex plane: each step is one term
+    $(i\phi)^k/k!$, a quarter turn from the previous one. The sums are accumulated exactly
+    as :func:`euler_series` does, so the last entry equals it bit for bit.
+
+    Examples
+    --------
+    >>> from rodrigues.series import euler_partial_sums
+    >>> euler_partial_sums(1.0, 3).tolist()     # 0, 1, 1 + i, 1 + i - 1/2
+    [0j, (1+0j), (1+1j), (0.5+1j)]
+    """
+    x = _phi_array(phi)
+    return _euler_sums(x, as_terms(terms), keep_all=True)
+
+
+def _euler_sums(x: _FloatArray, n_terms: int, *, keep_all: bool) -> _ComplexArray:
+    """S_N (keep_all=False) or S_0..S_N along a new last axis, summed term by term."""
+    ctype = np.result_type(x.dtype, np.complex64)
+    out = np.zeros((*x.shape, n_terms + 1), dtype=ctype) if keep_all else None
+    iphi = (1j * x).astype(ctype)
+    term = np.ones(x.shape, dtype=ctype)
+    total = np.zeros(x.shape, dtype=ctype)
+    for k in range(n_terms):
+        if k > 0:
+            term = term * iphi / x.dtype.type(k)
+        total = total + term
+        if out is not None:
+            out[..., k + 1] = total
+    return np.asarray(total) if out is None else out
