@@ -1,4 +1,4 @@
-site_name: "rodrigues: from the matrix exponential to Rodrigues' formula"
+site_name: "Rodrigues' formula, from the exponential"
 site_description: >-
   Rodrigues' rotation formula derived step by step from the exponential of a skew-symmetric
   matrix, with the convergence and floating-point behaviour of the series measured by a small
@@ -125,6 +125,7 @@ plugins:
 
 hooks:
   - scripts/hooks/katex.py
+  - scripts/hooks/figures.py
 
 extra_css:
   - stylesheets/extra.css
@@ -140,3 +141,11 @@ extra:
   # Offline search's shim, served from the site (the offline plugin would load it remotely).
   polyfills:
     - assets/javascripts/iframe-worker-shim.js
+  # Material's version selector, for the versioned site that mike deploys (one frozen copy
+  # per release under /X.Y.Z/, plus the alias latest). Only a deploy turns it on, by setting
+  # RODRIGUES_VERSION_PROVIDER=mike: a plain build has no versions.json to fetch, and the
+  # failed request would be a console error on every page (and over file://).
+  version:
+    provider: !ENV [RODRIGUES_VERSION_PROVIDER, null]
+    default: latest
+    alias: true

@@ -22,6 +22,7 @@ sends all its math in one request. The KaTeX stylesheet and fonts and the iframe
 
 from __future__ import annotations
 
+import ast
 import html
 import json
 import logging
@@ -70,9 +71,18 @@ class Equation:
 
 
 @dataclass
+class Implementation:
+    """A public function whose docstring's Notes name an equation it implements."""
+
+    qualname: str  # rodrigues.closed_form.exp: also the anchor mkdocstrings gives it
+    page_url: str
+
+
+@dataclass
 class State:
     chapters: dict[str, str] = field(default_factory=dict)  # src_uri -> chapter number
     equations: dict[str, Equation] = field(default_factory=dict)
+    implementations: dict[str, list[Implementation]] = field(default_factory=dict)
     renderer: Renderer | None = None
 
 
@@ -166,12 +176,14 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     """Number the chapters in nav order and every labelled display equation in them."""
     STATE.chapters.clear()
     STATE.equations.clear()
+    STATE.implementations.clear()
     chapter = 0
     for page in nav.pages:
         path = Path(page.file.abs_src_path or "")
         if page.file.generated_by or not path.is_file():
             continue  # a page made by a plugin (the print page) is not a chapter
         source = path.read_text(encoding="utf-8")
+        _collect_implementations(source, page)
         _, meta = get_data(source)
         number: str | None = None
         if not meta.get("unnumbered", False):
@@ -210,6 +222,45 @@ def _collect_labels(source: str, page: Page, chapter: str | None) -> None:
             STATE.equations[label] = Equation(
                 label, f"{chapter}.{index}", page.url, page.file.src_uri
             )
+
+
+MODULE_DIRECTIVE_RE = re.compile(r"^:::\s+(rodrigues(?:\.\w+)+)\s*$", re.M)
+NOTES_RE = re.compile(r"^Notes\n-+\n(.*?)(?=^\w[\w ]*\n-+\n|\Z)", re.M | re.S)
+
+
+def _collect_implementations(source: str, page: Page) -> None:
+    """Map each equation to the API functions whose Notes cite it, for links back to code.
+
+    Docstrings are read from the source with ``ast`` (as mkdocstrings reads them, without
+    importing), so ``mkdocs serve`` sees edits to ``src/`` at once.
+    """
+    for module in MODULE_DIRECTIVE_RE.findall(source):
+        path = ROOT / "src" / Path(*module.split(".")).with_suffix(".py")
+        if not path.is_file():
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        public = _public_names(tree)
+        for node in tree.body:
+            if not isinstance(node, (ast.FunctionDef, ast.ClassDef)) or node.name not in public:
+                continue
+            notes = NOTES_RE.search(ast.get_docstring(node) or "")
+            for label in EQREF_RE.findall(notes.group(1) if notes else ""):
+                impl = Implementation(f"{module}.{node.name}", page.url)
+                STATE.implementations.setdefault(label, []).append(impl)
+
+
+def _public_names(tree: ast.Module) -> set[str]:
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(
+            isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets
+        ):
+            value = ast.literal_eval(node.value)
+            return {str(name) for name in value}
+    return {
+        node.name
+        for node in tree.body
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and not node.name.startswith("_")
+    }
 
 
 def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> str:
@@ -306,10 +357,16 @@ def _equation_html(
             f'<span class="equation-tools"><a class="equation-permalink" href="{href}" '
             f'title="Equation ({number}) where it is derived">({number})</a></span></div>'
         )
+    code = "".join(
+        f'<a class="equation-code" href="{get_relative_url(impl.page_url, page.url)}'
+        f'#{impl.qualname}" title="Implemented by {impl.qualname}">'
+        f"<code>{impl.qualname.rsplit('.', 1)[-1]}()</code></a>"
+        for impl in STATE.implementations.get(equation.label, [])
+    )
     return (
         f'<div class="equation" id="{target}" data-label="{equation.label}" '
         f'data-number="{number}">{body}'
-        f'<span class="equation-tools">'
+        f'<span class="equation-tools">{code}'
         f'<a class="equation-permalink" href="#{target}" '
         f'aria-label="Link to equation ({number})" title="Link to equation ({number})">#</a>'
         f'<button type="button" class="equation-copy" data-tex="{source}" '
