@@ -13,7 +13,7 @@ RUN := $(UV) run --locked --no-sync
 export NO_MKDOCS_2_WARNING := 1
 export UV_LINK_MODE := copy
 
-.PHONY: help env serve build test pdf bench browser clean
+.PHONY: help env serve build test pdf bench browser rehearse clean
 
 help:
 	@echo "make serve   build figures + site, serve with live reload at http://127.0.0.1:8000"
@@ -21,6 +21,7 @@ help:
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the print version of the whole site as site/rodrigues.pdf"
 	@echo "make bench   benchmark the library against scipy"
+	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
 
 $(TOOLS)/bin/uv:
 	python3 -m venv $(TOOLS)
@@ -43,10 +44,14 @@ build: env
 
 # The browser tests need Debian's Chromium; PDF checks need pdftotext (poppler-utils).
 browser:
-	@if ! command -v chromium >/dev/null || ! command -v pdftotext >/dev/null; then \
+	@need=""; \
+	command -v chromium >/dev/null || need="$$need chromium"; \
+	command -v pdftotext >/dev/null || need="$$need poppler-utils"; \
+	if [ -n "$$need" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  echo "installing$$need with apt-get"; \
 	  $$SUDO apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium poppler-utils; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$need; \
 	fi
 
 test: env browser
@@ -54,6 +59,9 @@ test: env browser
 
 pdf: build
 	$(RUN) python scripts/print_pdf.py site
+
+rehearse: env browser
+	$(RUN) pytest tests/test_mike_rehearsal.py
 
 bench: env
 	$(RUN) python scripts/bench.py

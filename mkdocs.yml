@@ -5,7 +5,7 @@ site_description: >-
   exact Python library.
 site_author: The rodrigues authors
 # Instant navigation needs site_url to match the serving origin (port included).
-site_url: http://127.0.0.1:8000/
+site_url: !ENV [RODRIGUES_SITE_URL, "http://127.0.0.1:8000/"]
 copyright: >-
   Text and figures CC BY 4.0, code MIT &middot; The rodrigues authors
 # The URLs are part of every citation: page.html#eq-label. They stay this way for good.
@@ -126,6 +126,7 @@ plugins:
 hooks:
   - scripts/hooks/katex.py
   - scripts/hooks/figures.py
+  - scripts/hooks/sitemap_root.py
 
 extra_css:
   - stylesheets/extra.css
