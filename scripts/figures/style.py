@@ -1,0 +1,181 @@
+r"""The one style every figure of the site uses.
+
+Figures are shown as ``<img>`` in the content column, about 6.4 in wide at 100 %, on a white
+page (light palette) or on ``#1e2129`` (dark palette). An ``<img>`` cannot be restyled by the
+page's CSS, so the SVG itself must read on both backgrounds:
+
+* the background is transparent;
+* text, axes, ticks and grid are one neutral grey (:data:`INK`) whose contrast is the same,
+  about 4:1, against white and against ``#1e2129``;
+* data colours are the Okabe-Ito colour-blind-safe palette without its black and its yellow
+  (black vanishes on the dark page, yellow on the light one); every remaining colour has a
+  contrast of at least 2:1 on both backgrounds, and lines are drawn thick enough (>= 2 px)
+  and told apart by marker or dash as well as by colour;
+* labels are at least 11 pt at a 6.4 in width, so they stay legible when a phone scales the
+  figure down to the width of its screen.
+
+The SVG output is deterministic: ``svg.hashsalt`` fixes the ids matplotlib derives for clip
+paths and glyphs, the metadata has no date, and text is written as paths (``svg.fonttype``
+``"path"``) so the drawing does not depend on the reader's fonts.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import matplotlib as mpl
+
+mpl.use("Agg")
+
+import matplotlib.pyplot as plt
+from cycler import cycler
+from matplotlib.figure import Figure
+
+__all__ = [
+    "BLUE",
+    "DARK_BACKGROUND",
+    "FIGSIZE",
+    "GREEN",
+    "INK",
+    "INK_FAINT",
+    "LIGHT_BACKGROUND",
+    "ORANGE",
+    "PALETTE",
+    "PURPLE",
+    "RCPARAMS",
+    "SKY",
+    "VERMILION",
+    "WIDTH",
+    "blank_figure",
+    "cycle",
+    "new_figure",
+    "svg_bytes",
+    "write_png_previews",
+]
+
+#: Okabe-Ito colours (Okabe and Ito, "Color Universal Design", 2008), in the order used.
+BLUE = "#0072B2"
+ORANGE = "#E69F00"
+GREEN = "#009E73"
+VERMILION = "#D55E00"
+PURPLE = "#CC79A7"
+SKY = "#56B4E9"
+PALETTE = (BLUE, ORANGE, GREEN, VERMILION, PURPLE, SKY)
+
+#: Text, axes and ticks: a grey with the same contrast (about 4:1) on both page backgrounds.
+INK = "#808080"
+#: Grid lines and reference shapes drawn behind the data.
+INK_FAINT = "#80808060"
+
+#: The page backgrounds of the site's two palettes (used for previews only).
+LIGHT_BACKGROUND = "#ffffff"
+DARK_BACKGROUND = "#1e2129"
+
+#: Width of every figure in inches: the width of the content column.
+WIDTH = 6.4
+FIGSIZE = (WIDTH, 4.2)
+
+#: The software name written in each SVG's metadata (no version: rebuilds stay identical).
+CREATOR = "rodrigues scripts/figures (matplotlib)"
+
+RCPARAMS: dict[str, Any] = {
+    "figure.figsize": FIGSIZE,
+    "figure.dpi": 100,
+    "figure.facecolor": "none",
+    "figure.edgecolor": "none",
+    "figure.constrained_layout.use": True,
+    "savefig.facecolor": "none",
+    "savefig.edgecolor": "none",
+    "savefig.transparent": True,
+    "axes.facecolor": "none",
+    "axes.edgecolor": INK,
+    "axes.labelcolor": INK,
+    "axes.titlecolor": INK,
+    "axes.linewidth": 1.0,
+    "axes.grid": True,
+    "axes.axisbelow": True,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.prop_cycle": cycler(color=list(PALETTE)),
+    "axes.labelsize": 14,
+    "axes.titlesize": 14,
+    "grid.color": INK,
+    "grid.alpha": 0.25,
+    "grid.linewidth": 0.8,
+    "xtick.color": INK,
+    "ytick.color": INK,
+    "xtick.labelcolor": INK,
+    "ytick.labelcolor": INK,
+    "xtick.labelsize": 12.5,
+    "ytick.labelsize": 12.5,
+    "legend.fontsize": 12,
+    "legend.frameon": False,
+    "legend.labelcolor": INK,
+    "text.color": INK,
+    "font.size": 13,
+    "font.family": "DejaVu Sans",
+    "mathtext.fontset": "cm",
+    "lines.linewidth": 2.2,
+    "lines.markersize": 6,
+    "patch.edgecolor": INK,
+    "svg.fonttype": "path",
+    "svg.hashsalt": "rodrigues-figures",
+    "svg.image_inline": True,
+    "path.simplify": True,
+    "image.cmap": "cividis",
+}
+
+
+def cycle(i: int) -> str:
+    """The ``i``-th palette colour, wrapping around."""
+    return PALETTE[i % len(PALETTE)]
+
+
+def new_figure(
+    nrows: int = 1,
+    ncols: int = 1,
+    *,
+    height: float = FIGSIZE[1],
+    subplot_kw: dict[str, Any] | None = None,
+    **kwargs: Any,
+) -> tuple[Figure, Any]:
+    """A figure of the site's width in the site's style, with its axes."""
+    with mpl.rc_context(RCPARAMS):
+        fig, axes = plt.subplots(
+            nrows, ncols, figsize=(WIDTH, height), subplot_kw=subplot_kw, **kwargs
+        )
+    # Detach from pyplot's registry: figures are saved by the builder, never shown.
+    plt.close(fig)
+    return fig, axes
+
+
+def blank_figure(height: float = FIGSIZE[1]) -> Figure:
+    """A figure of the site's width in the site's style, without axes (add them yourself)."""
+    with mpl.rc_context(RCPARAMS):
+        fig = plt.figure(figsize=(WIDTH, height))
+    plt.close(fig)
+    return fig
+
+
+def svg_bytes(fig: Figure) -> bytes:
+    """The figure as SVG bytes, identical on every rebuild of the same figure."""
+    buf = io.BytesIO()
+    with mpl.rc_context(RCPARAMS):
+        fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": CREATOR})
+    return buf.getvalue()
+
+
+def _png_on(fig: Figure, background: str, path: Path, dpi: int) -> None:
+    with mpl.rc_context(RCPARAMS):
+        fig.savefig(path, format="png", dpi=dpi, transparent=False, facecolor=background)
+
+
+def write_png_previews(fig: Figure, stem: Path, dpi: int = 100) -> Iterator[Path]:
+    """Write ``STEM-light.png`` and ``STEM-dark.png``: the figure on both page backgrounds."""
+    for tag, background in (("light", LIGHT_BACKGROUND), ("dark", DARK_BACKGROUND)):
+        path = stem.with_name(f"{stem.name}-{tag}.png")
+        _png_on(fig, background, path, dpi)
+        yield path

@@ -1,0 +1,399 @@
+r"""MkDocs hook: build the figures, put them on the site, number them and link references.
+
+One job: the figures. In order of the build's events:
+
+* ``on_files``: the figures are built by ``python -m scripts.figures`` (in a subprocess, so
+  that a ``mkdocs serve`` rebuild always imports the current library and figure sources) into
+  ``.cache/figures/<key>/``, where the key hashes every input of the figures: the library
+  sources (``src/rodrigues``), the figure sources and style (``scripts/figures``) and the
+  versions of Python, numpy, mpmath and matplotlib. An unchanged key reuses the cache. Each
+  ``NAME.svg`` and ``NAME.csv`` is added to the site as a generated file ``figures/NAME.svg``,
+  ``figures/NAME.csv``; nothing is written into ``docs/``, so ``mkdocs serve`` never reacts to
+  its own output. ``RODRIGUES_FIGURE_CACHE`` moves the cache elsewhere.
+* ``on_serve``: ``src/`` and ``scripts/figures`` are watched, so an edit of the library or of
+  a figure rebuilds the site, and with it (new key) the figures.
+* ``on_nav``: the figures of every page are collected from the Markdown sources in ``nav``
+  order (``<figure ... id="fig-NAME">``), and numbered per chapter, ``chapter.index``. Chapters
+  are numbered as the math hook numbers them: nav pages in order, skipping pages whose front
+  matter says ``unnumbered: true``, a front matter ``chapter:`` overriding the count; a figure
+  on an unnumbered page is numbered ``1, 2, ...`` without a chapter. A figure shown on several
+  pages (the home page reuses one) keeps the number of its first numbered page everywhere.
+  When the math hook has put ``chapter_number`` in ``page.meta``, the two numberings are
+  checked to agree.
+* ``on_page_content``: each figure's caption gets ``Figure 8.1:`` in front and the links
+  "Download SVG" and "Download data (CSV)" at the end; ``\figref{fig-NAME}`` in the prose
+  becomes a link "Figure 8.1" to the figure, on whatever page it is.
+
+Warnings (so that ``mkdocs build --strict`` fails): a ``\figref`` to no figure, a figure whose
+image was not built (or is not under ``figures/``), a figure with no or empty alt text, a
+figure with no caption or no ``fig-`` id, a duplicate id on one page, a failed figure build.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import html
+import json
+import logging
+import os
+import posixpath
+import re
+import shutil
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from mkdocs.structure.files import File, Files
+from mkdocs.structure.nav import Navigation
+from mkdocs.structure.pages import Page
+from mkdocs.utils import get_relative_url
+from mkdocs.utils.meta import get_data
+
+log = logging.getLogger("mkdocs.plugins.rodrigues.figures")
+
+ROOT = Path(__file__).resolve().parents[2]
+# The cache of built figures; RODRIGUES_FIGURE_CACHE moves it (the tests do).
+CACHE = Path(os.environ.get("RODRIGUES_FIGURE_CACHE") or ROOT / ".cache" / "figures")
+#: Directories whose files are inputs of the figures (relative to the root).
+KEY_SOURCES = ("src/rodrigues", "scripts/figures")
+#: Distributions whose versions are inputs of the figures.
+KEY_PACKAGES = ("numpy", "mpmath", "matplotlib")
+#: Cached builds kept besides the current one (for switching back and forth between edits).
+KEEP_OLD = 3
+SITE_DIR = "figures"
+MANIFEST = "manifest.json"
+
+FIGURE_RE = re.compile(
+    r"<figure\b(?P<attrs>[^>]*)>(?P<body>.*?)</figure>", re.DOTALL | re.IGNORECASE
+)
+ID_RE = re.compile(r"""\bid\s*=\s*(["'])(?P<id>[^"']*)\1""", re.IGNORECASE)
+IMG_RE = re.compile(r"<img\b(?P<attrs>[^>]*)>", re.DOTALL | re.IGNORECASE)
+ALT_RE = re.compile(r"""\balt\s*=\s*(["'])(?P<alt>.*?)\1""", re.DOTALL | re.IGNORECASE)
+SRC_RE = re.compile(r"""\bsrc\s*=\s*(["'])(?P<src>.*?)\1""", re.DOTALL | re.IGNORECASE)
+CAPTION_RE = re.compile(r"(<figcaption\b[^>]*>)(.*?)(</figcaption>)", re.DOTALL | re.IGNORECASE)
+FIGREF_RE = re.compile(r"\\figref\{([^}]*)\}")
+FENCE_RE = re.compile(r"^([ \t]*)(`{3,}|~{3,}).*?^\1\2[ \t]*$", re.DOTALL | re.MULTILINE)
+# HTML regions where \figref is shown as written, not linked.
+CODE_RE = re.compile(r"<(pre|code)\b.*?</\1>", re.DOTALL | re.IGNORECASE)
+
+
+@dataclass
+class Figure:
+    """A figure of the site: its id, its number and the page that owns the number."""
+
+    id: str
+    number: str
+    page_url: str
+    src_uri: str
+
+
+@dataclass
+class State:
+    figure_dir: Path | None = None
+    built: set[str] = field(default_factory=set)
+    figures: dict[str, Figure] = field(default_factory=dict)
+    #: How many times the figures were actually built (not taken from the cache).
+    builds: int = 0
+
+
+STATE = State()
+
+
+# ---------------------------------------------------------------------------------------
+# The cache
+
+
+def cache_key(root: Path = ROOT) -> str:
+    """A hash of every input of the figures: sources of library and figures, versions."""
+    digest = hashlib.sha256()
+    for top in KEY_SOURCES:
+        base = root / top
+        for path in sorted(base.rglob("*")):
+            if "__pycache__" in path.parts or not path.is_file() or path.suffix == ".pyc":
+                continue
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+            digest.update(path.read_bytes() + b"\0")
+    digest.update(f"python {sys.version_info[:3]}\0".encode())
+    for package in KEY_PACKAGES:
+        try:
+            version = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            version = "missing"
+        digest.update(f"{package} {version}\0".encode())
+    return digest.hexdigest()[:20]
+
+
+def run_builder(root: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    """Run ``python -m scripts.figures --out OUT`` in ``root`` (a fresh interpreter)."""
+    # No bytecode: `mkdocs serve` watches scripts/ and would rebuild once more for new .pyc.
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+    # The library is imported from the sources the cache key hashed, installed or not.
+    paths = [str(root / "src"), str(root), *filter(None, [env.get("PYTHONPATH")])]
+    env["PYTHONPATH"] = os.pathsep.join(paths)
+    return subprocess.run(
+        [sys.executable, "-m", "scripts.figures", "--out", str(out), "--quiet"],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+
+
+def _read_manifest(folder: Path) -> dict[str, Any] | None:
+    try:
+        manifest: dict[str, Any] = json.loads((folder / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return manifest
+
+
+def ensure_built(root: Path = ROOT, cache: Path = CACHE) -> Path | None:
+    """The directory holding the figures for the current inputs, built if not cached yet.
+
+    A build in which some figure failed is used (what did build is published) but warned
+    about and rebuilt next time. Returns ``None`` when nothing could be built.
+    """
+    key = cache_key(root)
+    target = cache / key
+    manifest = _read_manifest(target)
+    if manifest is not None and not manifest.get("failed"):
+        return target
+    cache.mkdir(parents=True, exist_ok=True)
+    scratch = cache / f"{key}.partial-{os.getpid()}"
+    shutil.rmtree(scratch, ignore_errors=True)
+    start = time.perf_counter()
+    proc = run_builder(root, scratch)
+    STATE.builds += 1
+    manifest = _read_manifest(scratch)
+    if proc.returncode != 0 or manifest is None or manifest.get("failed"):
+        tail = "\n".join((proc.stderr or proc.stdout or "").strip().splitlines()[-40:])
+        log.warning("building the figures failed (exit %s):\n%s", proc.returncode, tail)
+        if manifest is None:
+            shutil.rmtree(scratch, ignore_errors=True)
+            return None
+    shutil.rmtree(target, ignore_errors=True)
+    try:
+        scratch.rename(target)
+    except OSError:
+        # A parallel build with the same inputs got there first: its result is as good.
+        shutil.rmtree(scratch, ignore_errors=True)
+    log.info("figures built in %.1f s into %s", time.perf_counter() - start, target)
+    _prune(cache, keep=target)
+    return target
+
+
+def _prune(cache: Path, keep: Path) -> None:
+    """Remove all but the newest few cached builds (never ``keep``), and stale scratch."""
+    old = [p for p in cache.iterdir() if p.is_dir() and p != keep]
+    scratch = [p for p in old if ".partial-" in p.name]
+    done = sorted(set(old) - set(scratch), key=lambda p: p.stat().st_mtime, reverse=True)
+    # A scratch folder older than an hour belongs to a build that died.
+    stale = [p for p in scratch if time.time() - p.stat().st_mtime > 3600]
+    for path in done[KEEP_OLD:] + stale:
+        shutil.rmtree(path, ignore_errors=True)
+
+
+# ---------------------------------------------------------------------------------------
+# Events
+
+
+def on_files(files: Files, config: Any) -> Files:
+    """Build (or reuse) the figures and add them to the site under ``figures/``."""
+    STATE.built.clear()
+    STATE.figure_dir = ensure_built()
+    if STATE.figure_dir is None:
+        return files
+    manifest = _read_manifest(STATE.figure_dir) or {}
+    figures: dict[str, dict[str, str]] = manifest.get("figures", {})
+    for name in sorted(figures):
+        for kind in ("svg", "csv"):
+            uri = f"{SITE_DIR}/{figures[name][kind]}"
+            existing = files.get_file_from_path(uri)
+            if existing is not None:
+                log.warning("docs/%s exists but figures are built, not kept in docs/", uri)
+                files.remove(existing)
+            path = STATE.figure_dir / figures[name][kind]
+            files.append(File.generated(config, uri, abs_src_path=str(path)))
+        STATE.built.add(name)
+    return files
+
+
+def on_serve(server: Any, config: Any, builder: Any) -> Any:
+    """Rebuild the site when the library or a figure source changes."""
+    for top in KEY_SOURCES:
+        server.watch(str(ROOT / top))
+    return server
+
+
+def chapter_numbers(nav: Navigation) -> dict[str, str | None]:
+    """The chapter number of each nav page (``None`` for unnumbered ones), by ``src_uri``.
+
+    The same rule as the math hook: count nav pages in order, skip ``unnumbered: true``,
+    and let a front matter ``chapter:`` override the number.
+    """
+    numbers: dict[str, str | None] = {}
+    chapter = 0
+    for page in nav.pages:
+        path = Path(page.file.abs_src_path or "")
+        if page.file.generated_by or not path.is_file():
+            continue  # a page made by a plugin (the print page) is not a chapter
+        _, meta = get_data(path.read_text(encoding="utf-8"))
+        if meta.get("unnumbered", False):
+            numbers[page.file.src_uri] = None
+        else:
+            chapter += 1
+            numbers[page.file.src_uri] = str(meta.get("chapter", chapter))
+    return numbers
+
+
+def figure_ids(markdown: str) -> list[str]:
+    """The ids of the ``<figure>`` elements of a page's Markdown source, in order."""
+    body = FENCE_RE.sub("", markdown)
+    ids = []
+    for match in FIGURE_RE.finditer(body):
+        found = ID_RE.search(match.group("attrs"))
+        if found and found.group("id").startswith("fig-"):
+            ids.append(found.group("id"))
+    return ids
+
+
+def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
+    """Number every figure of the site, so that references work across pages."""
+    STATE.figures.clear()
+    chapters = chapter_numbers(nav)
+    pages = {page.file.src_uri: page for page in nav.pages}
+    shown: dict[str, list[str]] = {}
+    for uri in chapters:
+        path = Path(pages[uri].file.abs_src_path or "")
+        shown[uri] = figure_ids(path.read_text(encoding="utf-8"))
+    # The page that owns a figure's number: its first numbered page, else its first page.
+    owner: dict[str, str] = {}
+    for numbered_only in (True, False):
+        for uri, ids in shown.items():
+            if numbered_only and chapters[uri] is None:
+                continue
+            for fig_id in ids:
+                owner.setdefault(fig_id, uri)
+    for uri, ids in shown.items():
+        index = 0
+        for fig_id in dict.fromkeys(ids):
+            if owner[fig_id] != uri:
+                continue
+            index += 1
+            chapter = chapters[uri]
+            number = f"{chapter}.{index}" if chapter is not None else str(index)
+            STATE.figures[fig_id] = Figure(fig_id, number, pages[uri].url, uri)
+    return nav
+
+
+def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
+    """Number the page's figures, add the download links, link ``\\figref``."""
+    where = page.file.src_uri
+    chapter = page.meta.get("chapter_number")
+    seen: set[str] = set()
+
+    def one_figure(match: re.Match[str]) -> str:
+        attrs, body = match.group("attrs"), match.group("body")
+        found = ID_RE.search(attrs)
+        fig_id = found.group("id") if found else ""
+        img = IMG_RE.search(body)
+        if not fig_id.startswith("fig-"):
+            if img is not None and _figure_name(img.group("attrs")) is not None:
+                log.warning('%s: a <figure> showing a built figure needs id="fig-..."', where)
+            return match.group(0)
+        if fig_id in seen:
+            log.warning("%s: duplicate figure id %s on one page", where, fig_id)
+        seen.add(fig_id)
+        figure = STATE.figures.get(fig_id)
+        if figure is None:  # not seen in the Markdown source (made by some other hook)
+            log.warning("%s: figure %s is not in the page's Markdown source", where, fig_id)
+            return match.group(0)
+        _check_numbering(figure, page, chapter)
+        if img is None:
+            log.warning("%s: figure %s has no image", where, fig_id)
+            return match.group(0)
+        alt = ALT_RE.search(img.group("attrs"))
+        if alt is None or not html.unescape(alt.group("alt")).strip():
+            log.warning(
+                "%s: figure %s: the image needs alt text saying what it shows", where, fig_id
+            )
+        name = _figure_name(img.group("attrs"))
+        links = ""
+        if name is None:
+            log.warning("%s: figure %s: the image is not one of figures/NAME.svg", where, fig_id)
+        elif name not in STATE.built:
+            log.warning(
+                "%s: figure %s shows figures/%s.svg, which was not built", where, fig_id, name
+            )
+        else:
+            svg = get_relative_url(f"{SITE_DIR}/{name}.svg", page.url)
+            csv = get_relative_url(f"{SITE_DIR}/{name}.csv", page.url)
+            links = (
+                ' <span class="figure-downloads">'
+                f'<a href="{svg}" download>Download SVG</a> · '
+                f'<a href="{csv}" download>Download data (CSV)</a></span>'
+            )
+        label = f'<span class="figure-number">Figure {figure.number}:</span> '
+        if CAPTION_RE.search(body) is None:
+            log.warning("%s: figure %s has no <figcaption>", where, fig_id)
+            return match.group(0)
+        body = CAPTION_RE.sub(
+            lambda m: m.group(1) + label + m.group(2).rstrip() + links + m.group(3), body, count=1
+        )
+        return f"<figure{attrs}>{body}</figure>"
+
+    text = FIGURE_RE.sub(one_figure, html_text)
+    return _link_figrefs(text, page)
+
+
+def _figure_name(img_attrs: str) -> str | None:
+    """``NAME`` when the image is ``.../figures/NAME.svg``, else ``None``."""
+    src = SRC_RE.search(img_attrs)
+    if src is None:
+        return None
+    path = html.unescape(src.group("src")).split("#")[0].split("?")[0]
+    folder, file = posixpath.split(path)
+    if posixpath.basename(folder) != SITE_DIR or not file.endswith(".svg"):
+        return None
+    return file.removesuffix(".svg")
+
+
+def _check_numbering(figure: Figure, page: Page, chapter: Any) -> None:
+    """The math hook's chapter number (when it set one) must agree with ours."""
+    if chapter is None or figure.src_uri != page.file.src_uri:
+        return
+    if "." in figure.number and figure.number.split(".")[0] != str(chapter):
+        log.warning(
+            "%s: chapter number %s from page.meta differs from the figure hook's %s",
+            page.file.src_uri,
+            chapter,
+            figure.number.split(".")[0],
+        )
+
+
+def _link_figrefs(text: str, page: Page) -> str:
+    def link(match: re.Match[str]) -> str:
+        fig_id = match.group(1).strip()
+        figure = STATE.figures.get(fig_id)
+        if figure is None:
+            log.warning("%s: \\figref{%s}: no such figure", page.file.src_uri, fig_id)
+            return '<span class="figref figref-missing">Figure ??</span>'
+        if figure.page_url == page.url:
+            href = f"#{fig_id}"
+        else:
+            href = f"{get_relative_url(figure.page_url, page.url)}#{fig_id}"
+        return f'<a class="figref" href="{href}">Figure {figure.number}</a>'
+
+    out: list[str] = []
+    last = 0
+    for code in CODE_RE.finditer(text):
+        out.append(FIGREF_RE.sub(link, text[last : code.start()]))
+        out.append(code.group(0))
+        last = code.end()
+    out.append(FIGREF_RE.sub(link, text[last:]))
+    return "".join(out)

@@ -1,0 +1,637 @@
+r"""Tests of the figures (scripts/figures) and of their MkDocs hook (scripts/hooks/figures.py).
+
+One build of every figure is shared by the whole module. The data behind each figure (its
+CSV) is checked against the mathematics computed independently here: mpmath sums of the
+series and its remainder, mpmath's own matrix exponential, scipy's rotations, numpy's matrix
+powers; never against the figure code's own formulas. The hook is tested in-process for its
+cache (with the builder replaced by a counter) and through small ``mkdocs build --strict``
+projects for numbering, links and warnings.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import json
+import logging
+import math
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import mpmath
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))  # `scripts` is imported from the repository root
+
+import rodrigues.closed_form
+import rodrigues.cross
+import rodrigues.series
+
+EPS = float(np.finfo(np.float64).eps)
+AXIS = np.array([2.0, 3.0, 6.0]) / 7.0  # the axis the error figures state they use
+#: The figure names agreed in the project's list of labels.
+NAMES = {
+    "truncation-vs-terms",
+    "error-vs-angle",
+    "terms-heatmap",
+    "coefficient-partial-sums",
+    "euler-partial-sums",
+    "float64-hump",
+    "cancellation",
+    "angle-recovery",
+    "geometry-3d",
+    "power-cycle",
+}
+HOOK_PATH = ROOT / "scripts" / "hooks" / "figures.py"
+
+
+# ---------------------------------------------------------------------------------------
+# Fixtures
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Every figure, built once into a temporary directory."""
+    from scripts.figures.build import build
+
+    out = tmp_path_factory.mktemp("figures")
+    build(out)
+    return out
+
+
+def table(folder: Path, name: str) -> list[dict[str, str]]:
+    with (folder / f"{name}.csv").open(newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def column(rows: list[dict[str, str]], key: str) -> np.ndarray:
+    return np.array([float(row[key]) for row in rows])
+
+
+def every(rows: list[Any], count: int) -> list[Any]:
+    """About ``count`` rows spread over the table, first and last included."""
+    step = max(1, (len(rows) - 1) // max(1, count - 1))
+    return [*rows[::step], rows[-1]]
+
+
+@pytest.fixture(scope="module")
+def hook() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("figures_hook_under_test", HOOK_PATH)
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # as MkDocs does; dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+# ---------------------------------------------------------------------------------------
+# Independent mathematics (mpmath)
+
+
+def remainder(phi: float, terms: int) -> float:
+    r"""$|\sum_{k \ge N} (i\phi)^k/k!|$, summed in mpmath with the digits the terms need."""
+    x = abs(phi)
+    # The terms reach about e^x before they cancel: carry that many digits more.
+    digits = 40 + int(x / math.log(10)) + 5
+    with mpmath.workdps(digits):
+        z = mpmath.mpc(0, mpmath.mpf(x))
+        term = z**terms / mpmath.factorial(terms)
+        total = mpmath.mpc(0)
+        k = terms
+        while True:
+            total += term
+            k += 1
+            term = term * z / k
+            if k > x and abs(term) < abs(total) * mpmath.mpf(10) ** (-(digits - 5)):
+                break
+        return float(abs(total))
+
+
+def expm_mp(omega: np.ndarray) -> Any:
+    """mpmath's own matrix exponential of the cross-product matrix (40 digits)."""
+    with mpmath.workdps(40):
+        x, y, z = (mpmath.mpf(float(c)) for c in omega)
+        K = mpmath.matrix([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+        return mpmath.expm(K)
+
+
+def float64_sum_error(omega: np.ndarray, terms: int) -> float:
+    """Spectral norm of the float64 series sum minus the 40-digit exponential."""
+    computed = rodrigues.series.expm_series(rodrigues.cross.hat(omega), terms)
+    with mpmath.workdps(40):
+        exact = expm_mp(omega)
+        diff = np.array(
+            [[float(computed[i, j] - exact[i, j]) for j in range(3)] for i in range(3)]
+        )
+    return float(np.linalg.norm(diff, 2))
+
+
+# ---------------------------------------------------------------------------------------
+# The build
+
+
+def test_registry_has_the_agreed_names() -> None:
+    from scripts.figures import FIGURES
+
+    assert set(FIGURES) == NAMES
+
+
+def test_every_figure_is_written_as_svg_and_csv(built: Path) -> None:
+    manifest = json.loads((built / "manifest.json").read_text())
+    assert manifest["failed"] == {}
+    assert set(manifest["figures"]) == NAMES
+    for name in NAMES:
+        svg = (built / f"{name}.svg").read_bytes()
+        root = ET.fromstring(svg)
+        assert root.tag.endswith("svg"), name
+        assert len(svg) > 10_000, name  # a real drawing, not an empty canvas
+        rows = table(built, name)
+        assert len(rows) >= 4, name
+        assert all(value != "" for row in rows for value in row.values()), name
+
+
+def test_svg_metadata_is_fixed(built: Path) -> None:
+    for name in NAMES:
+        text = (built / f"{name}.svg").read_text()
+        assert "<dc:date>" not in text, name
+        assert "rodrigues scripts/figures" in text, name
+
+
+def test_rebuild_in_another_process_is_byte_identical(built: Path, tmp_path: Path) -> None:
+    names = ["geometry-3d", "terms-heatmap", "power-cycle"]
+    args = [sys.executable, "-m", "scripts.figures", "--out", str(tmp_path), "--quiet"]
+    for name in names:
+        args += ["--only", name]
+    env = dict(os.environ, PYTHONHASHSEED="12345")
+    subprocess.run(args, cwd=ROOT, env=env, check=True, timeout=300)
+    for name in names:
+        for ext in ("svg", "csv"):
+            again = (tmp_path / f"{name}.{ext}").read_bytes()
+            assert again == (built / f"{name}.{ext}").read_bytes(), f"{name}.{ext}"
+
+
+def test_render_refuses_unknown_names() -> None:
+    from scripts.figures.build import render
+
+    with pytest.raises(ValueError, match="name must be one of the registered figures"):
+        render("no-such-figure")
+
+
+# ---------------------------------------------------------------------------------------
+# The data behind each figure
+
+
+def test_truncation_vs_terms_data(built: Path) -> None:
+    rows = table(built, "truncation-vs-terms")
+    angles = sorted({float(row["phi"]) for row in rows})
+    assert angles == pytest.approx(sorted([0.1, 1.0, np.pi / 2, np.pi, 2 * np.pi, 10.0]))
+    for row in every(rows, 25):
+        phi, n = float(row["phi"]), int(row["terms"])
+        exact = remainder(phi, n)
+        if exact > 1e-300:
+            assert float(row["truncation_error_spectral"]) == pytest.approx(exact, rel=1e-12)
+        bound = float(mpmath.mpf(phi) ** n / mpmath.factorial(n))
+        assert float(row["lagrange_bound"]) == pytest.approx(bound, rel=1e-12)
+        assert float(row["truncation_error_spectral"]) <= bound * (1 + 1e-12)
+    for row in every(rows, 8):
+        phi, n = float(row["phi"]), int(row["terms"])
+        measured = float64_sum_error(phi * AXIS, n)
+        assert float(row["float64_summed_error_spectral"]) == pytest.approx(measured, rel=1e-6)
+    # The float64 sum meets the rounding floor: with 50 terms at phi = 1 it is eps-sized,
+    # far above the exact truncation error.
+    last = next(r for r in rows if float(r["phi"]) == 1.0 and int(r["terms"]) == 50)
+    assert 1e-17 < float(last["float64_summed_error_spectral"]) < 1e-14
+    assert float(last["truncation_error_spectral"]) < 1e-60
+
+
+def test_error_vs_angle_data(built: Path) -> None:
+    rows = table(built, "error-vs-angle")
+    assert {int(row["terms"]) for row in rows} == {2, 4, 8, 16, 32}
+    for row in every(rows, 30):
+        phi, n = float(row["phi"]), int(row["terms"])
+        exact = remainder(phi, n)
+        if exact > 1e-300:
+            assert float(row["truncation_error_spectral"]) == pytest.approx(exact, rel=1e-12)
+    measured = [row for row in rows if row["float64_summed_error_spectral"] != "nan"]
+    assert len(measured) >= 5 * 20
+    for row in every(measured, 8):
+        phi, n = float(row["phi"]), int(row["terms"])
+        check = float64_sum_error(phi * AXIS, n)
+        assert float(row["float64_summed_error_spectral"]) == pytest.approx(check, rel=1e-6)
+
+
+def test_terms_heatmap_data(built: Path) -> None:
+    rows = table(built, "terms-heatmap")
+    for row in every(rows, 25):
+        phi, n = float(row["phi"]), int(row["terms"])
+        exact = remainder(phi, n)
+        if exact > 1e-300:
+            assert float(row["truncation_error_spectral"]) == pytest.approx(exact, rel=1e-12)
+    # The float64 staircase: N terms are within eps, N - 1 are not (checked in mpmath).
+    by_phi = {float(row["phi"]): int(row["terms_needed_eps"]) for row in rows}
+    for phi in every(sorted(by_phi), 6):
+        n = by_phi[phi]
+        assert remainder(phi, n) <= EPS < remainder(phi, n - 1)
+
+
+def test_coefficient_partial_sums_data(built: Path) -> None:
+    rows = table(built, "coefficient-partial-sums")
+    for row in every(rows, 30):
+        phi, n = float(row["phi"]), int(row["terms"])
+        with mpmath.workdps(40):
+            x = mpmath.mpf(phi)
+            s = sum((-1) ** ((k - 1) // 2) * x**k / mpmath.factorial(k) for k in range(1, n, 2))
+            c = sum((-1) ** (k // 2 + 1) * x**k / mpmath.factorial(k) for k in range(2, n, 2))
+        scale = 1.0 + abs(phi) ** (n - 1)
+        assert float(row["s_N"]) == pytest.approx(float(s), abs=1e-14 * scale)
+        assert float(row["c_N"]) == pytest.approx(float(c), abs=1e-14 * scale)
+        assert float(row["sin_phi"]) == pytest.approx(math.sin(phi), abs=1e-15)
+        assert float(row["one_minus_cos_phi"]) == pytest.approx(1 - math.cos(phi), abs=1e-15)
+
+
+def test_euler_partial_sums_data(built: Path) -> None:
+    rows = table(built, "euler-partial-sums")
+    phi = 2.0  # the angle the figure states
+    for row in rows:
+        n = int(row["terms"])
+        with mpmath.workdps(30):
+            partial = sum(
+                (mpmath.mpc(0, phi) ** k / mpmath.factorial(k) for k in range(n)), mpmath.mpc(0)
+            )
+        assert float(row["re_partial_sum"]) == pytest.approx(float(partial.real), abs=1e-14)
+        assert float(row["im_partial_sum"]) == pytest.approx(float(partial.imag), abs=1e-14)
+        # The gap to e^{i phi} is the matrix series' spectral error (eq. truncation-error).
+        gap, matrix = (
+            float(row["gap_to_exp_i_phi"]),
+            float(row["matrix_truncation_error_spectral"]),
+        )
+        if n >= 1:
+            assert matrix == pytest.approx(remainder(phi, n), rel=1e-12)
+        if gap > 1e-12:
+            assert gap == pytest.approx(matrix, rel=1e-9)
+            check = float64_sum_error(phi * AXIS, n)
+            assert matrix == pytest.approx(check, rel=1e-9)
+
+
+def test_float64_hump_data(built: Path) -> None:
+    rows = table(built, "float64-hump")
+    phis = column(rows, "phi")
+    assert phis.max() >= 39.0
+    for row in every(rows, 10):
+        phi, n = float(row["phi"]), int(row["terms"])
+        assert remainder(phi, n) <= EPS  # enough terms that only rounding is left
+        largest = max(float(mpmath.mpf(phi) ** k / mpmath.factorial(k)) for k in range(n))
+        assert float(row["rounding_error_model"]) == pytest.approx(EPS * largest, rel=1e-9)
+    for row in every(rows, 4):
+        phi, n = float(row["phi"]), int(row["terms"])
+        assert float(row["naive_series_error"]) == pytest.approx(
+            float64_sum_error(phi * AXIS, n), rel=1e-6
+        )
+    # The inset's terms phi^k/k! at phi = 30, and where the hump peaks (k = 29 and 30).
+    terms = column(rows, "term_phi30_k")
+    for row in every(rows, 6):
+        k = int(row["k"])
+        exact = float(mpmath.mpf(30) ** k / mpmath.factorial(k))
+        assert float(row["term_phi30_k"]) == pytest.approx(exact, rel=1e-13)
+    assert int(np.argmax(terms)) in (29, 30)
+    # The naive error rises past 1e-2 at phi = 40; the remedies stay near eps.
+    assert float(rows[-1]["naive_series_error"]) > 1e-2
+    for key in ("reduced_angle_series_error", "scaling_and_squaring_error"):
+        assert column(rows, key).max() < 1e-13, key
+    # Any float64 method errs by about eps * phi: the norm phi = |omega| is itself rounded.
+    closed = column(rows, "closed_form_exp_error")
+    assert np.all(closed < 4 * EPS * np.maximum(1.0, phis))
+    # The reduction keeps the rotation: phi and its reduced angle differ by a multiple of 2 pi.
+    turns = (phis - column(rows, "reduced_phi")) / (2 * np.pi)
+    np.testing.assert_allclose(turns, np.round(turns), atol=1e-12)
+    assert np.all(np.abs(column(rows, "reduced_phi")) <= np.pi)
+
+
+def test_cancellation_data(built: Path) -> None:
+    rows = table(built, "cancellation")
+    phis = column(rows, "phi")
+    assert phis.min() == pytest.approx(1e-10)
+    assert phis.max() == pytest.approx(1.0)
+    naive = column(rows, "one_minus_cos_float64")
+    np.testing.assert_array_equal(naive, 1.0 - np.cos(phis))
+    np.testing.assert_array_equal(
+        column(rows, "two_sin_squared_half_float64"), 2.0 * np.sin(phis / 2.0) ** 2
+    )
+    for row in every(rows, 20):
+        phi = float(row["phi"])
+        with mpmath.workdps(60):
+            exact = 1 - mpmath.cos(mpmath.mpf(phi))  # the direct formula, at 60 digits
+            for key, value in (
+                ("relative_error_one_minus_cos", "one_minus_cos_float64"),
+                ("relative_error_two_sin_squared_half", "two_sin_squared_half_float64"),
+            ):
+                error = float(abs(mpmath.mpf(float(row[value])) - exact) / exact)
+                assert float(row[key]) == pytest.approx(error, rel=1e-6, abs=1e-30)
+            assert float(row["one_minus_cos_reference"]) == pytest.approx(float(exact), rel=1e-15)
+    # Below about 1e-8 the subtraction returns 0: relative error exactly 1.
+    tiny = phis < 1e-8
+    assert np.all(naive[tiny] == 0.0)
+    assert np.all(column(rows, "relative_error_one_minus_cos")[tiny] == 1.0)
+    assert column(rows, "relative_error_two_sin_squared_half").max() < 2 * EPS
+
+
+def test_angle_recovery_data(built: Path) -> None:
+    rows = table(built, "angle-recovery")
+    for near in ("0", "pi"):
+        panel = [row for row in rows if row["near"] == near]
+        phis = column(panel, "phi")
+        # The reference is the angle of the float64 matrix: within a few eps of phi.
+        np.testing.assert_allclose(column(panel, "reference_angle"), phis, rtol=8 * EPS)
+        assert column(panel, "log_relative_error").max() < 8 * EPS
+        # The same batch of matrices as the figure (one call), then the textbook recipe.
+        R = rodrigues.closed_form.exp(phis[:, None] * AXIS)
+        naive = np.arccos(np.clip((np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
+        np.testing.assert_array_equal(column(panel, "arccos_angle"), naive)
+        np.testing.assert_allclose(
+            column(panel, "log_angle"),
+            np.linalg.norm(Rotation.from_matrix(R).as_rotvec(), axis=1),
+            rtol=8 * EPS,
+        )
+    near_zero = [row for row in rows if row["near"] == "0" and float(row["phi"]) < 1e-8]
+    assert near_zero
+    assert all(float(row["arccos_relative_error"]) == 1.0 for row in near_zero)
+    # Near pi the arccos recipe loses about half the digits.
+    worst = max(float(row["arccos_relative_error"]) for row in rows if row["near"] == "pi")
+    assert 1e-10 < worst < 1e-6
+
+
+def test_geometry_3d_data(built: Path) -> None:
+    rows = {row["vector"]: row for row in table(built, "geometry-3d")}
+
+    def head(name: str) -> np.ndarray:
+        return np.array([float(rows[name][f"head_{c}"]) for c in "xyz"])
+
+    def tail(name: str) -> np.ndarray:
+        return np.array([float(rows[name][f"tail_{c}"]) for c in "xyz"])
+
+    n, v, turned = head("n"), head("v"), head("v_rotated")
+    assert np.linalg.norm(n) == pytest.approx(1.0)
+    # The rotation angle of the drawing: between v_perp and its turned copy.
+    across, across_turned = head("v_perp") - tail("v_perp"), turned - tail("v_perp_rotated")
+    angle = math.atan2(np.linalg.norm(np.cross(across, across_turned)), across @ across_turned)
+    expected = Rotation.from_rotvec(angle * n).apply(v)
+    np.testing.assert_allclose(turned, expected, atol=1e-15)
+    np.testing.assert_allclose(head("v_parallel") + across, v, atol=1e-15)
+    np.testing.assert_allclose(head("v_parallel"), n * (n @ v), atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(across_turned), np.linalg.norm(across))
+    # The three terms of the vector form, head to tail, end at v'.
+    np.testing.assert_allclose(head("v_cos_phi"), v * math.cos(angle), atol=1e-15)
+    np.testing.assert_allclose(
+        head("n_cross_v_sin_phi") - tail("n_cross_v_sin_phi"),
+        np.cross(n, v) * math.sin(angle),
+        atol=1e-15,
+    )
+    np.testing.assert_allclose(head("n_n_dot_v_one_minus_cos_phi"), turned, atol=1e-15)
+
+
+def test_power_cycle_data(built: Path) -> None:
+    rows = table(built, "power-cycle")
+    K = np.array([[0.0, -6.0, 3.0], [6.0, 0.0, -2.0], [-3.0, 2.0, 0.0]]) / 7.0  # [n]x, n=(2,3,6)/7
+    for row in rows:
+        k, a, b = int(row["k"]), int(row["a"]), int(row["b"])
+        power = np.linalg.matrix_power(K, k)
+        np.testing.assert_allclose(power, a * K + b * K @ K, atol=1e-14)
+        assert float(row["max_abs_residual"]) < 1e-14
+    by_k = {int(row["k"]): (row["a"], row["b"]) for row in rows}
+    assert all(by_k[k] == by_k[k + 4] for k in by_k if k + 4 in by_k)  # period four
+    assert [by_k[k] for k in (1, 2, 3, 4)] == [("1", "0"), ("0", "1"), ("-1", "0"), ("0", "-1")]
+
+
+# ---------------------------------------------------------------------------------------
+# The hook: cache
+
+
+def _fake_builder(calls: list[Path], fail: set[str] | None = None) -> Any:
+    def run(root: Path, out: Path) -> subprocess.CompletedProcess[str]:
+        calls.append(out)
+        out.mkdir(parents=True)
+        (out / "demo.svg").write_text("<svg/>")
+        (out / "demo.csv").write_text("x\n1\n")
+        failed = dict.fromkeys(fail or set(), "boom")
+        figures = {"demo": {"svg": "demo.svg", "csv": "demo.csv"}}
+        (out / "manifest.json").write_text(json.dumps({"figures": figures, "failed": failed}))
+        return subprocess.CompletedProcess([], 1 if failed else 0, "", "boom" if failed else "")
+
+    return run
+
+
+@pytest.fixture
+def project(tmp_path: Path) -> Path:
+    root = tmp_path / "project"
+    (root / "src" / "rodrigues").mkdir(parents=True)
+    (root / "scripts" / "figures").mkdir(parents=True)
+    (root / "src" / "rodrigues" / "series.py").write_text("TERMS = 1\n")
+    (root / "scripts" / "figures" / "style.py").write_text("INK = 'grey'\n")
+    (root / "README.md").write_text("not an input\n")
+    return root
+
+
+def test_cache_builds_only_when_an_input_changes(
+    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    calls: list[Path] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
+    cache = tmp_path / "cache"
+    first = hook.ensure_built(project, cache)
+    assert len(calls) == 1
+    assert first is not None
+    assert (first / "demo.svg").is_file()
+    assert first.parent == cache
+    assert first.name == hook.cache_key(project)
+    assert hook.ensure_built(project, cache) == first
+    assert len(calls) == 1
+
+    (project / "README.md").write_text("still not an input\n")  # not an input
+    series = project / "src" / "rodrigues" / "series.py"
+    os.utime(series, (time.time() + 10, time.time() + 10))  # a touch is not a change
+    assert hook.ensure_built(project, cache) == first
+    assert len(calls) == 1
+
+    series.write_text("TERMS = 2\n")  # a library source changed
+    second = hook.ensure_built(project, cache)
+    assert len(calls) == 2
+    assert second != first
+
+    (project / "scripts" / "figures" / "style.py").write_text("INK = 'gray'\n")  # the style
+    third = hook.ensure_built(project, cache)
+    assert len(calls) == 3
+    assert third not in (first, second)
+
+    (project / "scripts" / "figures" / "new_figure.py").write_text("X = 1\n")  # a new module
+    assert hook.ensure_built(project, cache) != third
+    assert len(calls) == 4
+
+    real_version = hook.metadata.version
+    monkeypatch.setattr(
+        hook.metadata,
+        "version",
+        lambda name: "0.0-test" if name == "matplotlib" else real_version(name),
+    )
+    assert hook.ensure_built(project, cache) is not None
+    assert len(calls) == 5
+
+
+def test_cache_retries_a_failed_build(
+    hook: ModuleType,
+    project: Path,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    calls: list[Path] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls, fail={"other"}))
+    cache = tmp_path / "cache"
+    with caplog.at_level(logging.WARNING):
+        folder = hook.ensure_built(project, cache)
+    assert folder is not None
+    assert (folder / "demo.svg").is_file()
+    assert any("building the figures failed" in r.getMessage() for r in caplog.records)
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
+    assert hook.ensure_built(project, cache) == folder
+    assert len(calls) == 2
+    assert hook.ensure_built(project, cache) == folder
+    assert len(calls) == 2
+
+
+def test_cache_key_of_the_repository_covers_library_and_figures(hook: ModuleType) -> None:
+    assert hook.cache_key(ROOT) == hook.cache_key(ROOT)
+    assert "src/rodrigues" in hook.KEY_SOURCES
+    assert "scripts/figures" in hook.KEY_SOURCES
+    assert "matplotlib" in hook.KEY_PACKAGES
+
+
+# ---------------------------------------------------------------------------------------
+# The hook in a real (small) MkDocs build
+
+
+CONFIG = """\
+site_name: figure hook test
+use_directory_urls: false
+strict: true
+theme:
+  name: mkdocs
+markdown_extensions:
+  - attr_list
+  - md_in_html
+hooks:
+  - {hook}
+nav:
+{nav}
+"""
+
+
+def figure(name: str, alt: str = "A plot of something", caption: str = "What it shows.") -> str:
+    return textwrap.dedent(
+        f"""\
+        <figure markdown="span" id="fig-{name}">
+          ![{alt}](figures/{name}.svg)
+          <figcaption markdown="span">{caption}</figcaption>
+        </figure>
+        """
+    )
+
+
+def mkdocs_build(
+    tmp_path: Path, built: Path, hook: ModuleType, pages: dict[str, str]
+) -> tuple[int, str, Path]:
+    """Build a site of ``pages`` with the figure hook, its cache pre-filled from ``built``."""
+    docs = tmp_path / "docs"
+    docs.mkdir()
+    for name, text in pages.items():
+        (docs / name).write_text(text, encoding="utf-8")
+    nav = "\n".join(f"  - {name}" for name in pages)
+    (tmp_path / "mkdocs.yml").write_text(CONFIG.format(hook=HOOK_PATH, nav=nav))
+    cache = tmp_path / "cache"
+    # The figures of this very repository, already built: the hook must find them cached.
+    shutil.copytree(built, cache / hook.cache_key(ROOT))
+    env = dict(os.environ, RODRIGUES_FIGURE_CACHE=str(cache), NO_MKDOCS_2_WARNING="1")
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(tmp_path / "site")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    return proc.returncode, proc.stdout + proc.stderr, tmp_path / "site"
+
+
+def test_hook_numbers_figures_and_links_references(
+    tmp_path: Path, built: Path, hook: ModuleType
+) -> None:
+    pages = {
+        "index.md": "---\nunnumbered: true\n---\n# Home\n\n"
+        + figure("geometry-3d")
+        + "\nSee \\figref{fig-error-vs-angle}.\n",
+        "one.md": "# One\n\n"
+        + figure("power-cycle")
+        + "\n"
+        + figure("geometry-3d")
+        + "\nAs \\figref{fig-geometry-3d} shows; `\\figref{fig-in-code}` stays.\n",
+        "two.md": "# Two\n\n"
+        + figure("truncation-vs-terms")
+        + "\n"
+        + figure("error-vs-angle")
+        + "\nBack to \\figref{fig-power-cycle} and \\figref{fig-error-vs-angle}.\n",
+    }
+    code, log, site = mkdocs_build(tmp_path, built, hook, pages)
+    assert code == 0, log
+    assert (site / "figures" / "terms-heatmap.svg").read_bytes() == (
+        built / "terms-heatmap.svg"
+    ).read_bytes()
+    assert (site / "figures" / "terms-heatmap.csv").is_file()
+    assert not (tmp_path / "docs" / "figures").exists()  # nothing written into docs/
+    one = (site / "one.html").read_text()
+    two = (site / "two.html").read_text()
+    home = (site / "index.html").read_text()
+    assert '<span class="figure-number">Figure 1.1:</span> What it shows.' in one
+    assert '<span class="figure-number">Figure 1.2:</span>' in one
+    assert '<span class="figure-number">Figure 2.2:</span>' in two
+    # The home page shows a figure owned by chapter 1: it keeps its number there.
+    assert '<span class="figure-number">Figure 1.2:</span>' in home
+    assert '<a href="figures/power-cycle.svg" download>Download SVG</a>' in one
+    assert '<a href="figures/power-cycle.csv" download>Download data (CSV)</a>' in one
+    assert '<a class="figref" href="#fig-geometry-3d">Figure 1.2</a>' in one
+    assert '<a class="figref" href="one.html#fig-power-cycle">Figure 1.1</a>' in two
+    assert '<a class="figref" href="#fig-error-vs-angle">Figure 2.2</a>' in two
+    assert '<a class="figref" href="two.html#fig-error-vs-angle">Figure 2.2</a>' in home
+    assert "\\figref{fig-in-code}" in one  # code is shown as written
+
+
+def test_hook_warnings_fail_a_strict_build(tmp_path: Path, built: Path, hook: ModuleType) -> None:
+    pages = {
+        "a.md": "# A\n\nSee \\figref{fig-nowhere}.\n",
+        "b.md": "# B\n\n" + figure("not-built"),
+        "c.md": "# C\n\n" + figure("power-cycle", alt=" "),
+        "d.md": "# D\n\n" + figure("cancellation") + figure("cancellation"),
+        "e.md": "# E\n\n" + figure("geometry-3d").replace('id="fig-geometry-3d"', ""),
+    }
+    code, log, _ = mkdocs_build(tmp_path, built, hook, pages)
+    assert code != 0
+    for message in (
+        "a.md: \\figref{fig-nowhere}: no such figure",
+        "b.md: figure fig-not-built shows figures/not-built.svg, which was not built",
+        "c.md: figure fig-power-cycle: the image needs alt text",
+        "d.md: duplicate figure id fig-cancellation on one page",
+        'e.md: a <figure> showing a built figure needs id="fig-..."',
+    ):
+        assert message in log, log
