@@ -7,9 +7,15 @@ the argument's name, what was expected, and what came.
 Dtype policy
 ------------
 * ``float64`` is computed in ``float64``.
-* ``float32`` is computed in ``float32`` and returned as ``float32``; the accuracy is stated
-  in units of ``float32``'s machine epsilon in each function's documentation.
-* Integer (and boolean-free) integer input is promoted to ``float64``.
+* ``float32`` is accepted and returned as ``float32``. Functions whose subject is the
+  rounding itself (the series of :mod:`rodrigues.series`) compute in ``float32``; functions
+  whose subject is a value (:func:`rodrigues.exp`, :func:`rodrigues.rotate`,
+  :func:`rodrigues.log`, :func:`rodrigues.project_to_rotation`, :func:`rodrigues.axis_angle`)
+  evaluate in ``float64`` and round once to ``float32``, so their ``float32`` results are
+  correct to about half a ``float32`` rounding error. :func:`rodrigues.hat` and
+  :func:`rodrigues.vee` only move entries and are exact in either. Each module's docstring
+  says which it does.
+* Integer input is promoted to ``float64``.
 * Booleans, complex numbers, ``float16``, extended precision, strings and objects are refused
   with a :class:`TypeError`.
 """
@@ -131,7 +137,7 @@ def _check_trailing(shape: tuple[int, ...], trailing: tuple[int, ...], name: str
     if ok:
         tail = shape[len(shape) - len(trailing) :]
         square: list[int] = []
-        for got, need in zip(tail, trailing):
+        for got, need in zip(tail, trailing, strict=True):
             if need == -2:
                 square.append(got)
             elif need not in (-1, got):

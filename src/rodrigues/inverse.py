@@ -1,0 +1,486 @@
+r"""The inverse of Rodrigues' formula: the rotation vector of a rotation matrix.
+
+:func:`log` returns the principal rotation vector $\boldsymbol\omega = \phi\,\mathbf n$,
+$0 \le \phi \le \pi$, with $e^{[\boldsymbol\omega]_\times} = R$; :func:`project_to_rotation`
+returns the rotation nearest to a matrix that is only nearly one (for example a rotation
+assembled from rounded or measured entries), to be passed to :func:`log` or used as is.
+
+Dtypes
+------
+``float64`` in, ``float64`` out. ``float32`` input is evaluated in ``float64`` and rounded once
+to ``float32`` on return, with the default orthogonality tolerance of :func:`log` taken from
+``float32``'s epsilon; integer input is promoted to ``float64``. Everything else is refused
+(see :mod:`rodrigues._validation`).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from rodrigues._validation import as_real_array
+from rodrigues.cross import _check_tolerance
+
+__all__ = ["log", "project_to_rotation"]
+
+# For s = sin(phi) = ||vee(R - R^T)||/2 below 1/16, f = phi/(2 sin phi) = asin(s)/(2s) is summed
+# from its Taylor series in s^2 (8 terms leave a truncation below 2^-64): f = 1/2 + O(s^2) is
+# then correct to half a rounding error, without the trace (whose rounding, relative to
+# 1 - cos(phi), is large at small angles) and without dividing by a tiny (or underflowed) norm.
+_SERIES_S = 1.0 / 16.0
+# Coefficients of asin(s)/(2s) = sum_k (2k)! / (4^k (k!)^2 (2k + 1)) s^(2k) / 2.
+_ASIN_COEFFS = tuple(
+    math.factorial(2 * k) / (4**k * math.factorial(k) ** 2 * (2 * k + 1)) / 2 for k in range(8)
+)
+# Up to s = 1/2 (phi < pi/6), f = asin(s)/(2s): its sensitivity to the rounding of s is only
+# s^2/3, and it avoids the trace, whose rounding still matters at these angles.
+_ASIN_S = 0.5
+
+# Where cos(phi) < -1/2 (phi > 2 pi/3) the axis comes from the symmetric part of R: there the
+# skew part 2 sin(phi) n has lost more than half its relative accuracy (its error is about
+# eps/sin(phi) against eps/(1 - cos(phi)) for the symmetric part).
+_NEAR_PI_COS = -0.5
+
+# Matrices per block of the batched kernel (the scratch rows stay in the L2 cache).
+_BLOCK = 8192
+
+
+def _default_atol(dtype: np.dtype[Any]) -> float:
+    """sqrt(eps): far above the rounding of any computed rotation, far below a wrong matrix."""
+    return math.sqrt(float(np.finfo(dtype).eps))
+
+
+def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]:
+    r"""The rotation vector $\boldsymbol\omega$, $\|\boldsymbol\omega\| \le \pi$, with
+    $e^{[\boldsymbol\omega]_\times} = R$.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices, any leading batch shape.
+    atol : float, optional
+        Largest accepted $\max_{ij} |(R^T R - I)_{ij}|$ ($\det R > 0$ is required as well,
+        which then separates rotations from reflections, $\det R = \pm 1$). By default
+        $\sqrt{\varepsilon}$ for the dtype of ``R`` ($1.5 \times 10^{-8}$ for ``float64``,
+        $3.5 \times 10^{-4}$ for ``float32``): rotations computed in floating point are
+        orthogonal to a few $\varepsilon$, so anything farther is not a rotation (pass it
+        through :func:`project_to_rotation` first if it is one only approximately).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        $\boldsymbol\omega = \phi\,\mathbf n$ with $0 \le \phi \le \pi$. For $\phi < \pi$ it is
+        unique. At exactly $\phi = \pi$ both $\pm\pi\mathbf n$ are logarithms, and when $R$
+        does not tell them apart (its skew part is zero) the one whose largest-magnitude
+        component is positive is returned.
+
+    Raises
+    ------
+    TypeError
+        If ``R`` is not real numeric data.
+    ValueError
+        If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative,
+        or if some matrix is not a rotation within ``atol``: the message gives the measured
+        $\max |R^T R - I|$ or $\det R$ and the batch index.
+
+    Notes
+    -----
+    The angle is \eqref{eq:log-angle},
+    $\phi = \operatorname{atan2}(\|\mathbf a\|, \operatorname{tr} R - 1)$ with
+    $\mathbf a = \operatorname{vee}(R - R^T) = 2\sin\phi\,\mathbf n$ and
+    $\operatorname{tr} R - 1 = 2\cos\phi$ (\eqref{eq:trace}); unlike
+    $\arccos((\operatorname{tr} R - 1)/2)$ it keeps full relative accuracy at $\phi \to 0$ and
+    full accuracy at $\phi \to \pi$, where arccos loses half the digits.
+
+    For $\cos\phi \ge -1/2$ the vector is $\boldsymbol\omega = \frac{\phi}{2\sin\phi}\,\mathbf a$
+    (\eqref{eq:log-axis}). Below $\phi = \pi/6$ the factor is computed from
+    $s = \sin\phi = \|\mathbf a\|/2$ alone, as $\arcsin(s)/(2s)$, and for $s < 1/16$ from its
+    Taylor series $\frac12(1 + s^2/6 + 3s^4/40 + \dots)$ (8 terms): it is then $1/2$ plus a
+    small correction, correct to half a rounding error, it never divides by a tiny or
+    underflowed norm (tiny angles, down to the subnormals, come out to rounding), and it does
+    not use the trace, whose rounding is large relative to $1 - \cos\phi$ at small angles.
+    The trace itself is summed as $2 + \sum_i (R_{ii} - 1)$, exact differences for
+    $R_{ii} \ge 1/2$.
+
+    For $\cos\phi < -1/2$, where $\mathbf a$ is small and dominated by rounding near $\pi$, the
+    axis comes from the symmetric part, \eqref{eq:log-near-pi}:
+    $\frac{R + R^T}{2} - \cos\phi\, I = (1 - \cos\phi)\,\mathbf n\mathbf n^T$; its column
+    $k$ with the largest diagonal entry $d_k = (1 - \cos\phi)\,n_k^2$ gives
+    $\mathbf n = \text{column}_k / \sqrt{d_k\,(1 - \cos\phi)}$ without cancellation (here
+    $1 - \cos\phi = (3 - \operatorname{tr}R)/2 \ge 3/2$ and $d_k \ge (1 - \cos\phi)/3$). The sign
+    of $\mathbf n$ is the one with $\mathbf n \cdot \mathbf a \ge 0$ ($\sin\phi > 0$), where
+    $\mathbf a$ is the skew part of the rotation nearest to $R$ (to first order,
+    $\mathbf a - \frac12\operatorname{vee}(RE - (RE)^T)$ with $E = R^TR - I$), so that a
+    rounding error of $R$ comparable to $\sin\phi$ does not choose the sign.
+
+    Accuracy, measured by ``scripts/bench.py`` against a 60-digit logarithm of the rotation
+    nearest to the given ``float64`` matrix (:func:`rodrigues.reference.log_reference`), as
+    the largest componentwise error relative to $\|\boldsymbol\omega\|$ over a few hundred
+    samples per regime: 0 at $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is
+    exactly half the skew part), about 1 machine epsilon at small and moderate angles, and
+    below 1 within $10^{-12}$ of $\pi$ and at the float nearest $\pi$.
+
+    A single ``float64`` matrix takes a fast path in Python scalars; batches are evaluated in
+    blocks with preallocated buffers.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues import exp, log
+    >>> w = np.array([0.3, -1.2, 0.4])
+    >>> bool(np.allclose(log(exp(w)), w, rtol=1e-15, atol=0))
+    True
+    >>> log(np.diag([-1.0, -1.0, 1.0]))  # a half turn about e_3: +pi e_3 by convention
+    array([0.        , 0.        , 3.14159265])
+    >>> log(np.diag([1.0, 1.0, -1.0]))
+    Traceback (most recent call last):
+    ...
+    ValueError: R must be a rotation (det R = +1); got det R = -1
+    """
+    if atol is None and type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        single = _log_single(R.ravel().tolist())
+        if single is not None:
+            return single
+    r = as_real_array(R, "R", trailing=(3, 3))
+    tol = _default_atol(r.dtype) if atol is None else _check_tolerance(atol, "atol")
+    shape = r.shape[:-2]
+    flat = r.reshape(-1, 3, 3)
+    n = flat.shape[0]
+    out = np.empty((n, 3), dtype=r.dtype)
+    size = min(n, _BLOCK)
+    scratch = np.empty((12, size))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for start in range(0, n, _BLOCK):
+            stop = min(start + _BLOCK, n)
+            # A no-op for float64 (no copy); float32 blocks are widened one at a time.
+            rb = flat[start:stop].astype(np.float64, copy=False)
+            buf = scratch[:, : stop - start]
+            _check_rotation_block(rb, buf, tol, start, shape)
+            res = _log_block(rb, buf)
+            out[start:stop] = res
+    return out.reshape((*shape, 3))
+
+
+def _where(flat_index: int, shape: tuple[int, ...]) -> str:
+    """' at batch index (i, j)' for a flat row index, or '' for a single matrix."""
+    if not shape:
+        return ""
+    return f" at batch index {tuple(int(i) for i in np.unravel_index(flat_index, shape))}"
+
+
+def _check_rotation_block(
+    r: NDArray[np.float64],
+    buf: NDArray[np.float64],
+    tol: float,
+    start: int,
+    shape: tuple[int, ...],
+) -> None:
+    """Raise ValueError unless every matrix of the block is orthogonal with det 1 within tol."""
+    c0, c1, c2 = r[:, :, 0], r[:, :, 1], r[:, :, 2]
+    g, tmp = buf[:6], buf[6]
+    # The six distinct entries of R^T R - I (dot products of columns).
+    for row, (u, v, diag) in enumerate(
+        (
+            (c0, c0, True),
+            (c1, c1, True),
+            (c2, c2, True),
+            (c0, c1, False),
+            (c0, c2, False),
+            (c1, c2, False),
+        )
+    ):
+        out = g[row]
+        np.multiply(u[:, 0], v[:, 0], out=out)
+        np.multiply(u[:, 1], v[:, 1], out=tmp)
+        np.add(out, tmp, out=out)
+        np.multiply(u[:, 2], v[:, 2], out=tmp)
+        np.add(out, tmp, out=out)
+        if diag:
+            np.subtract(out, 1.0, out=out)
+    np.abs(g, out=g)
+    worst = float(g.max())
+    if not worst <= tol:
+        i = int(np.argmax(g.max(axis=0)))
+        msg = (
+            f"R must be a rotation matrix (orthogonal, R^T R = I): max |R^T R - I| = "
+            f"{float(g[:, i].max()):.3g} exceeds atol = {tol:.3g}{_where(start + i, shape)}"
+        )
+        raise ValueError(msg)
+    # Orthogonal within tol, so det R is +-1 within about 2 tol: its sign separates rotations
+    # from reflections.
+    # det R = c0 . (c1 x c2) with c_j the columns.
+    det, x = buf[7], buf[8]
+    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        np.multiply(c1[:, j], c2[:, k], out=tmp)
+        np.multiply(c1[:, k], c2[:, j], out=x)
+        np.subtract(tmp, x, out=tmp)
+        if i == 0:
+            np.multiply(tmp, c0[:, i], out=det)
+        else:
+            np.multiply(tmp, c0[:, i], out=tmp)
+            np.add(det, tmp, out=det)
+    low = float(det.min())
+    if not low > 0.5:
+        i = int(np.argmin(det))
+        msg = (
+            f"R must be a rotation (det R = +1); got det R = {float(det[i]):.6g}"
+            f"{_where(start + i, shape)}"
+        )
+        raise ValueError(msg)
+
+
+def _log_block(r: NDArray[np.float64], buf: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The principal rotation vectors of an (m, 3, 3) block of float64 rotations."""
+    m = r.shape[0]
+    out = np.empty((m, 3))
+    a0, a1, a2, t, sn, phi, f = buf[:7]
+    # a = vee(R - R^T) = 2 sin(phi) n.
+    np.subtract(r[:, 2, 1], r[:, 1, 2], out=a0)
+    np.subtract(r[:, 0, 2], r[:, 2, 0], out=a1)
+    np.subtract(r[:, 1, 0], r[:, 0, 1], out=a2)
+    # t = tr R - 1 = 2 cos(phi), as 2 + sum (R_ii - 1): each R_ii - 1 is exact (Sterbenz) for
+    # R_ii >= 1/2, so the trace's rounding is that of 1 - cos(phi), not of 3.
+    np.subtract(r[:, 0, 0], 1.0, out=t)
+    np.subtract(r[:, 1, 1], 1.0, out=f)
+    np.add(t, f, out=t)
+    np.subtract(r[:, 2, 2], 1.0, out=f)
+    np.add(t, f, out=t)
+    np.add(t, 2.0, out=t)
+    np.multiply(a0, a0, out=sn)
+    np.multiply(a1, a1, out=f)
+    np.add(sn, f, out=sn)
+    np.multiply(a2, a2, out=f)
+    np.add(sn, f, out=sn)
+    np.sqrt(sn, out=sn)
+    # atan2 of (2 sin, 2 cos): accurate at 0 and at pi, unlike arccos of the trace.
+    np.arctan2(sn, t, out=phi)
+    np.divide(phi, sn, out=f)
+    # Small angles (sin(phi) < 1/2 with cos(phi) > 0): without the trace, see _ASIN_S.
+    small = np.flatnonzero((sn < 2.0 * _ASIN_S) & (t > 0.0))
+    if small.size:
+        f[small], phi[small] = _small_angle_factor(sn[small])
+    np.multiply(a0, f, out=out[:, 0])
+    np.multiply(a1, f, out=out[:, 1])
+    np.multiply(a2, f, out=out[:, 2])
+    near = np.flatnonzero(t < 2.0 * _NEAR_PI_COS)
+    if near.size:
+        out[near] = _log_near_pi(r[near], phi[near], t[near])
+    return out
+
+
+def _small_angle_factor(
+    sn: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(phi/(2 sin phi), phi) from sn = 2 sin(phi) < 1 for phi < pi/6, without the trace."""
+    s = 0.5 * sn
+    x = s * s
+    f = np.full_like(s, _ASIN_COEFFS[-1])
+    for coeff in _ASIN_COEFFS[-2::-1]:
+        f *= x
+        f += coeff
+    mid = s >= _SERIES_S
+    if mid.any():
+        f[mid] = np.arcsin(s[mid]) / sn[mid]
+    return f, f * sn
+
+
+def _log_near_pi(
+    r: NDArray[np.float64], phi: NDArray[np.float64], t: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """Rotation vectors for cos(phi) < -1/2 from the symmetric part (eq:log-near-pi)."""
+    cos = 0.5 * t
+    # 1 - cos(phi) = (3 - tr R)/2 = (2 - t)/2: no cancellation, it is at least 3/2 here.
+    omc = 0.5 * (2.0 - t)
+    sym = 0.5 * (r + np.swapaxes(r, -1, -2))
+    diag = np.einsum("...ii->...i", sym)
+    diag -= cos[:, None]
+    # The largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no cancellation.
+    k = np.argmax(diag, axis=-1)
+    rows = np.arange(r.shape[0])
+    col = sym[rows, :, k]
+    dk = diag[rows, k]
+    n = col / np.sqrt(dk * omc)[:, None]
+    # The sign: n . a >= 0 with a = vee(R - R^T) = 2 sin(phi) n. When n . a is within what the
+    # non-orthogonality E = R^T R - I of R could move it (|vee(RE - (RE)^T)|/2 <= 3 sqrt(3)
+    # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
+    # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
+    a = np.stack(
+        [r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], axis=-1
+    )
+    dot = np.einsum("...i,...i->...", n, a)
+    e = np.einsum("...ki,...kj->...ij", r, r) - np.eye(3)
+    bound = 8.0 * (np.abs(e).max(axis=(-2, -1)) + 4.0 * _EPS)
+    sign = np.where(dot < 0, -1.0, 1.0)
+    # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest rotation, so
+    # its sign is the convention +1 without the exact computation.
+    symmetric = ~a.any(axis=-1)
+    for i in np.flatnonzero((np.abs(dot) <= bound) & ~symmetric):
+        sign[i] = _nearest_skew_sign(r[i], n[i])
+    result: NDArray[np.float64] = n * (phi * sign)[:, None]
+    return result
+
+
+_EPS = float(np.finfo(np.float64).eps)
+
+
+def _nearest_skew_sign(r: NDArray[np.float64], n: NDArray[np.float64]) -> float:
+    r"""The sign of $\mathbf n \cdot \operatorname{vee}(Q - Q^T)$, $Q$ the rotation nearest to R.
+
+    To first order in $E = R^T R - I$ (the second order is below $10^{-30}$ for a rotation
+    rounded to ``float64``), $Q = R(I - E/2)$; evaluated in exact rational arithmetic, since
+    $E$ is itself of the size of a rounding error and would be lost in ``float64``. A zero
+    product (for example a symmetric $R$, an exact half turn) gives $+1$: the convention that
+    the largest component of $\mathbf n$, which is positive by construction, stays positive.
+    """
+    f = [[Fraction(float(x)) for x in row] for row in r]
+    e = [
+        [sum(f[k][i] * f[k][j] for k in range(3)) - (1 if i == j else 0) for j in range(3)]
+        for i in range(3)
+    ]
+    re = [[sum(f[i][m] * e[m][j] for m in range(3)) for j in range(3)] for i in range(3)]
+    q = [[f[i][j] - re[i][j] / 2 for j in range(3)] for i in range(3)]
+    a = (q[2][1] - q[1][2], q[0][2] - q[2][0], q[1][0] - q[0][1])
+    dot = sum(Fraction(float(n[i])) * a[i] for i in range(3))
+    return -1.0 if dot < 0 else 1.0
+
+
+_ATOL64 = math.sqrt(float(np.finfo(np.float64).eps))
+_ASIN_REVERSED = _ASIN_COEFFS[-2::-1]
+
+
+def _log_single(v: list[float]) -> NDArray[np.float64] | None:
+    """log of one float64 rotation in Python floats; None to fall back to the checked path."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = v
+    # One test for NaN and infinities (a finite sum that overflows is no rotation either);
+    # anything refused here goes through the checked path, which raises the right error.
+    if not math.isfinite(r00 + r01 + r02 + r10 + r11 + r12 + r20 + r21 + r22):
+        return None
+    # Orthogonality of the columns, and the determinant's sign.
+    worst = max(
+        abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0),
+        abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0),
+        abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0),
+        abs(r00 * r01 + r10 * r11 + r20 * r21),
+        abs(r00 * r02 + r10 * r12 + r20 * r22),
+        abs(r01 * r02 + r11 * r12 + r21 * r22),
+    )
+    if not worst <= _ATOL64:
+        return None
+    det = (
+        r00 * (r11 * r22 - r21 * r12)
+        + r01 * (r12 * r20 - r22 * r10)
+        + r02 * (r10 * r21 - r20 * r11)
+    )
+    if not det > 0.5:
+        return None
+    a0, a1, a2 = r21 - r12, r02 - r20, r10 - r01
+    # 2 cos(phi), with the trace's rounding that of 1 - cos(phi) (see _log_block).
+    t = ((r00 - 1.0) + (r11 - 1.0) + (r22 - 1.0)) + 2.0
+    sn = math.hypot(a0, a1, a2)
+    if t >= 2.0 * _NEAR_PI_COS:
+        s = 0.5 * sn
+        if s < _SERIES_S:
+            x = s * s
+            f = _ASIN_COEFFS[-1]
+            for coeff in _ASIN_REVERSED:
+                f = f * x + coeff
+        elif s < _ASIN_S and t > 0.0:
+            f = math.asin(s) / sn
+        else:
+            f = math.atan2(sn, t) / sn
+        return np.array([f * a0, f * a1, f * a2])
+    phi = math.atan2(sn, t)
+    # Near pi: the axis from the symmetric part, as in _log_near_pi.
+    cos = 0.5 * t
+    omc = 0.5 * (2.0 - t)
+    d = (r00 - cos, r11 - cos, r22 - cos)
+    k = 0 if d[0] >= d[1] and d[0] >= d[2] else (1 if d[1] >= d[2] else 2)
+    rows = (v[0:3], v[3:6], v[6:9])
+    col = [0.5 * (rows[i][k] + rows[k][i]) for i in range(3)]
+    col[k] = d[k]
+    scale = math.sqrt(d[k] * omc)
+    n = [c / scale for c in col]
+    dot = n[0] * a0 + n[1] * a1 + n[2] * a2
+    bound = 8.0 * (worst + 4.0 * _EPS)
+    if abs(dot) <= bound and (a0 or a1 or a2):
+        sign = _nearest_skew_sign(np.array(v).reshape(3, 3), np.array(n))
+    else:
+        sign = -1.0 if dot < 0 else 1.0
+    f = phi * sign
+    return np.array([f * n[0], f * n[1], f * n[2]])
+
+
+def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
+    r"""The rotation nearest to each matrix $M$ (in the Frobenius norm).
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+        Matrices, typically rotations spoiled by rounding, measurement or interpolation.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        $Q = U \operatorname{diag}(1, 1, \det(UV^T))\, V^T$ from the singular value
+        decomposition $M = U \Sigma V^T$: orthogonal with $\det Q = +1$ to rounding. For
+        $\det M > 0$ this is the orthogonal factor of the polar decomposition $M = QH$.
+
+    Raises
+    ------
+    TypeError
+        If ``M`` is not real numeric data.
+    ValueError
+        If ``M`` does not have shape ``(..., 3, 3)``, is not finite, or has rank below 2
+        (then infinitely many rotations are equally near, and none is returned).
+
+    Notes
+    -----
+    This solves the orthogonal Procrustes problem restricted to rotations (Kabsch, 1976;
+    Umeyama, 1991): among all rotations $Q$, $\|M - Q\|_F$ is least for the one above. The
+    third singular vector's sign is flipped when $\det(UV^T) = -1$ so that the result is a
+    rotation and not a reflection. For a matrix within $\delta$ of a rotation the result is
+    within about $\delta$ of $M$, and it is the rotation whose logarithm
+    :func:`rodrigues.reference.log_reference` computes.
+
+    References
+    ----------
+    N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008, chapter 8.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues import exp, project_to_rotation
+    >>> M = exp([0.2, 0.1, -0.3]) + 1e-6 * np.arange(9.0).reshape(3, 3)
+    >>> Q = project_to_rotation(M)
+    >>> bool(np.allclose(Q.T @ Q, np.eye(3), rtol=0, atol=1e-15))
+    True
+    >>> round(float(np.linalg.det(Q)), 12)
+    1.0
+    """
+    m = as_real_array(M, "M", trailing=(3, 3))
+    m64 = m.astype(np.float64, copy=False)
+    u, s, vt = np.linalg.svd(m64)
+    scale = s[..., :1]
+    degenerate = s[..., 1] <= 8.0 * np.finfo(np.float64).eps * scale[..., 0]
+    if degenerate.any():
+        i = int(np.flatnonzero(degenerate.reshape(-1))[0])
+        where = _where(i, m.shape[:-2])
+        msg = (
+            "M must be close to a rotation (rank 3, or at least 2); got singular values "
+            f"{np.array2string(s.reshape(-1, 3)[i], precision=3)}{where}: the nearest "
+            "rotation is not unique"
+        )
+        raise ValueError(msg)
+    # det(U V^T) = +-1: flip the last singular vector when it is -1 (a reflection).
+    d = np.linalg.det(u) * np.linalg.det(vt)
+    u[..., :, 2] *= np.where(d < 0, -1.0, 1.0)[..., None]
+    q = u @ vt
+    # One Newton-Schulz step Q <- Q (3I - Q^T Q)/2 removes the SVD's own orthogonality error
+    # (a few eps) to second order, leaving Q orthogonal to rounding.
+    q = 1.5 * q - 0.5 * (q @ (np.swapaxes(q, -1, -2) @ q))
+    result: NDArray[np.floating[Any]] = q.astype(m.dtype, copy=False)
+    return result

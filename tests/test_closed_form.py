@@ -1,0 +1,248 @@
+"""Tests of rodrigues.closed_form: exp and rotate, against identities, scipy and mpmath."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+from hypothesis import given
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+from scipy.spatial.transform import Rotation
+
+from rodrigues import exp, hat, rotate
+from rodrigues.reference import exp_reference
+
+EPS = float(np.finfo(np.float64).eps)
+
+components = st.floats(-20.0, 20.0, allow_nan=False, allow_infinity=False)
+vectors = hnp.arrays(np.float64, (3,), elements=components)
+batches = hnp.arrays(
+    np.float64,
+    hnp.array_shapes(min_dims=1, max_dims=2, max_side=5).map(lambda s: (*s, 3)),
+    elements=components,
+)
+
+
+def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
+    d = rng.normal(size=(n, 3))
+    return d / np.linalg.norm(d, axis=1)[:, None]
+
+
+def regimes() -> dict[str, np.ndarray]:
+    """Rotation vectors in every regime of the issue, 60 of each (seeded)."""
+    rng = np.random.default_rng(20261214)
+    n = 60
+    u = unit_vectors(rng, n)
+    return {
+        "zero": np.zeros((4, 3)),
+        "tiny": u * 10.0 ** rng.uniform(-300, -12, n)[:, None],
+        "small": u * 10.0 ** rng.uniform(-12, -3, n)[:, None],
+        "moderate": u * rng.uniform(1e-3, 3.0, n)[:, None],
+        "near-pi": u * (np.pi - 10.0 ** rng.uniform(-16, -12, n))[:, None],
+        "pi": u * np.pi,
+        "beyond-pi": u * rng.uniform(np.pi, 10.0, n)[:, None],
+        "large": u * 10.0 ** rng.uniform(1, 6, n)[:, None],
+    }
+
+
+def exp_error_eps(r: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """max_ij |R_ij - exact_ij| / max(1, |omega|) in eps, against the 60-digit reference."""
+    exact = exp_reference(w, as_mpmath=True)
+    diff = np.abs(exact - r.astype(object)).astype(float).max(axis=(-2, -1))
+    return diff / np.maximum(1.0, np.linalg.norm(w, axis=-1)) / EPS
+
+
+@pytest.mark.parametrize("name", list(regimes()))
+def test_exp_accuracy_against_mpmath(name: str) -> None:
+    w = regimes()[name]
+    batched = exp_error_eps(exp(w), w)
+    single = exp_error_eps(np.array([exp(v) for v in w]), w)
+    # The issue's target: 1.5 eps in every regime (beyond pi relative to |omega|).
+    assert batched.max() <= 1.5, (name, batched.max())
+    assert single.max() <= 1.5, (name, single.max())
+
+
+def test_exp_exactly_zero_is_identity() -> None:
+    assert np.array_equal(exp([0.0, 0.0, 0.0]), np.eye(3))
+    assert np.array_equal(exp(np.zeros((3, 3))), np.broadcast_to(np.eye(3), (3, 3, 3)))
+
+
+@pytest.mark.parametrize("phi", [1e-300, 1e-200, 1e-160, 5e-324, 1e-20])
+def test_exp_tiny_angles_keep_the_linear_term(phi: float) -> None:
+    w = np.array([phi, -phi, 0.5 * phi])
+    for r in (exp(w), exp(w[None])[0]):
+        # off-diagonal entries are exactly -/+ omega_k (the quadratic term is far below them)
+        assert r[1, 0] == w[2]
+        assert r[0, 1] == -w[2]
+        assert r[2, 1] == w[0]
+        assert np.array_equal(np.diag(r), [1.0, 1.0, 1.0])
+
+
+@given(vectors)
+def test_exp_is_a_rotation_about_omega(w: np.ndarray) -> None:
+    r = exp(w)
+    assert np.allclose(r.T @ r, np.eye(3), rtol=0, atol=8 * EPS)
+    assert math.isclose(np.linalg.det(r), 1.0, abs_tol=8 * EPS)
+    phi = float(np.linalg.norm(w))
+    scale = max(1.0, phi)
+    # R omega = omega: the axis is fixed.
+    assert np.allclose(r @ w, w, rtol=0, atol=8 * EPS * scale * max(phi, 1e-300))
+    # tr R = 1 + 2 cos(phi)  (eq:trace)
+    assert math.isclose(np.trace(r), 1.0 + 2.0 * math.cos(phi), abs_tol=8 * EPS * scale)
+    # exp(-omega) = exp(omega)^T
+    assert np.allclose(exp(-w), r.T, rtol=0, atol=4 * EPS * scale)
+
+
+@given(batches)
+def test_exp_batched_matches_single_and_scipy(w: np.ndarray) -> None:
+    r = exp(w)
+    assert r.shape == (*w.shape, 3)
+    flat = w.reshape(-1, 3)
+    singles = np.array([exp(v) for v in flat]).reshape(r.shape)
+    scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None, None]
+    assert (np.abs(r - singles) <= 4 * EPS * scale).all()
+    theirs = Rotation.from_rotvec(flat).as_matrix().reshape(r.shape)
+    assert (np.abs(r - theirs) <= 8 * EPS * scale).all()
+
+
+@given(vectors)
+def test_exp_matches_scipy_expm(w: np.ndarray) -> None:
+    expected = scipy.linalg.expm(hat(w))
+    scale = max(1.0, float(np.linalg.norm(w)))
+    # expm's scaling and squaring loses about eps per squaring; allow for it.
+    assert np.allclose(exp(w), expected, rtol=0, atol=200 * EPS * scale**2)
+
+
+def test_exp_large_and_huge_norms_stay_rotations() -> None:
+    rng = np.random.default_rng(3)
+    for scale in (1e6, 1e100, 1e160, 1e200, 1e300):
+        w = unit_vectors(rng, 5) * scale
+        for r in (exp(w), np.array([exp(v) for v in w])):
+            gram = np.swapaxes(r, -1, -2) @ r
+            assert np.allclose(gram, np.eye(3), rtol=0, atol=8 * EPS)
+            assert np.allclose(np.linalg.det(r), 1.0, rtol=0, atol=8 * EPS)
+        if scale <= 1e6:
+            # the batched and single paths round phi differently (by up to an ulp of phi)
+            assert np.allclose(exp(w), [exp(v) for v in w], rtol=0, atol=8 * EPS * scale)
+
+
+def test_exp_norm_overflow_is_refused() -> None:
+    w = np.array([1.5e308, 1.5e308, 0.0])
+    with pytest.raises(ValueError, match=r"omega's norm overflows float64"):
+        exp(w)
+    with pytest.raises(ValueError, match=r"omega's norm overflows float64 at index 1"):
+        exp(np.stack([np.zeros(3), w]))
+
+
+def test_exp_float32_is_rounded_once() -> None:
+    rng = np.random.default_rng(4)
+    w = rng.normal(size=(50, 3)).astype(np.float32)
+    r = exp(w)
+    assert r.dtype == np.float32
+    r64 = exp(w.astype(np.float64))
+    assert np.array_equal(r, r64.astype(np.float32))
+    assert exp(w[0]).dtype == np.float32
+    assert exp([1, 2, 3]).dtype == np.float64
+
+
+def test_exp_of_list_and_leading_shapes() -> None:
+    w = [[0.1, 0.2, 0.3], [0.0, 0.0, 1.0]]
+    assert np.allclose(exp(w)[1], exp(np.array([0.0, 0.0, 1.0])), rtol=0, atol=0)
+    assert exp(np.zeros((2, 0, 3))).shape == (2, 0, 3, 3)
+    assert exp(np.zeros((7, 1, 4, 3))).shape == (7, 1, 4, 3, 3)
+
+
+BAD = [
+    (np.zeros((4, 2)), ValueError, r"omega must have shape \(\.\.\., 3\); got shape \(4, 2\)"),
+    ([1.0, np.nan, 0.0], ValueError, r"omega must be finite; got nan at index \(1,\)"),
+    (np.array([[0.0, 0.0, 0.0], [np.inf, 0, 0]]), ValueError, r"omega must be finite; got inf"),
+    (np.ones(3, complex), TypeError, r"omega must be real; got complex"),
+    (np.ones(3, bool), TypeError, r"omega must be numeric; got boolean"),
+    (np.array([1, None, 2], dtype=object), TypeError, r"omega must be an array of real"),
+    ([[1.0, 2.0, 3.0], [1.0]], TypeError, r"omega must be an array of real numbers; got a ragged"),
+    ("abc", TypeError, r"omega must be an array of real numbers"),
+]
+
+
+@pytest.mark.parametrize(("bad", "error", "text"), BAD)
+def test_exp_bad_input(bad: object, error: type[Exception], text: str) -> None:
+    with pytest.raises(error, match=text):
+        exp(bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("bad", "error", "text"), BAD)
+def test_rotate_bad_input_names_the_argument(
+    bad: object, error: type[Exception], text: str
+) -> None:
+    with pytest.raises(error, match=text):
+        rotate(bad, [1.0, 0.0, 0.0])  # type: ignore[arg-type]
+    with pytest.raises(error, match=text.replace("omega", "v")):
+        rotate([1.0, 0.0, 0.0], bad)  # type: ignore[arg-type]
+
+
+def test_rotate_shapes_that_do_not_broadcast() -> None:
+    with pytest.raises(ValueError, match=r"leading shapes of omega \(2, 3\) and v \(4, 3\)"):
+        rotate(np.zeros((2, 3)), np.zeros((4, 3)))
+
+
+@given(batches, vectors)
+def test_rotate_equals_matrix_times_vector(w: np.ndarray, v: np.ndarray) -> None:
+    got = rotate(w, v)
+    assert got.shape == w.shape
+    expected = exp(w) @ v
+    scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None]
+    assert (np.abs(got - expected) <= 8 * EPS * scale * (np.abs(v).max() + 1e-300)).all()
+    # lengths are preserved
+    assert np.allclose(np.linalg.norm(got, axis=-1), np.linalg.norm(v), rtol=8 * EPS * 20, atol=0)
+
+
+def test_rotate_broadcasts_both_ways() -> None:
+    rng = np.random.default_rng(5)
+    w = rng.normal(size=(4, 1, 3))
+    v = rng.normal(size=(5, 3))
+    got = rotate(w, v)
+    assert got.shape == (4, 5, 3)
+    expected = np.einsum("aij,bj->abi", exp(w[:, 0]), v)
+    assert np.allclose(got, expected, rtol=0, atol=16 * EPS)
+    assert rotate(w[0, 0], v).shape == (5, 3)
+    assert rotate(w[:, 0], v[0]).shape == (4, 3)
+
+
+def test_rotate_against_the_vector_form_in_high_precision() -> None:
+    """v cos + (n x v) sin + n (n.v)(1 - cos) (eq:rodrigues-vector), with mpmath."""
+    import mpmath
+
+    rng = np.random.default_rng(6)
+    for w in [*regimes().values()]:
+        v = rng.normal(size=w.shape)
+        got = rotate(w, v)
+        exact = exp_reference(w, as_mpmath=True)
+        for k in range(len(w)):
+            ref = [
+                mpmath.fsum(exact[k, i, j] * float(v[k, j]) for j in range(3)) for i in range(3)
+            ]
+            err = max(abs(float(got[k, i]) - ref[i]) for i in range(3))
+            scale = max(1.0, float(np.linalg.norm(w[k]))) * float(np.linalg.norm(v[k]))
+            assert err <= 4 * EPS * scale
+
+
+def test_rotate_tiny_angle_and_axis_parallel_vector() -> None:
+    w = np.array([1e-300, 0.0, 0.0])
+    assert np.array_equal(rotate(w, [0.0, 1.0, 0.0]), [0.0, 1.0, 1e-300])
+    n = np.array([0.0, 0.6, 0.8])
+    assert np.allclose(rotate(2.0 * n, 3.0 * n), 3.0 * n, rtol=0, atol=4 * EPS)
+
+
+def test_rotate_dtypes() -> None:
+    w32 = np.array([0.1, 0.2, 0.3], np.float32)
+    assert rotate(w32, w32).dtype == np.float32
+    assert rotate(w32, [1.0, 0.0, 0.0]).dtype == np.float64
+    assert rotate([0, 0, 1], [1, 0, 0]).dtype == np.float64
+
+
+def test_rotate_norm_overflow_is_refused() -> None:
+    with pytest.raises(ValueError, match=r"omega's norm overflows float64"):
+        rotate([1.5e308, 1.5e308, 0.0], [1.0, 0.0, 0.0])

@@ -1,0 +1,83 @@
+"""Tests of rodrigues._validation: the dtype policy, shapes and messages."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rodrigues._validation import as_real_array, as_terms, describe, result_dtype
+
+
+def test_float64_and_float32_pass_through_without_copy() -> None:
+    for dtype in (np.float64, np.float32):
+        x = np.ones((2, 3), dtype)
+        out = as_real_array(x, "x", trailing=(3,))
+        assert out is x
+        assert out.dtype == dtype
+
+
+def test_integers_are_promoted_to_float64() -> None:
+    for dtype in (np.int8, np.int64, np.uint16):
+        out = as_real_array(np.arange(3, dtype=dtype), "x", trailing=(3,))
+        assert out.dtype == np.float64
+        assert np.array_equal(out, [0.0, 1.0, 2.0])
+    assert as_real_array([1, 2, 3], "x").dtype == np.float64
+    assert as_real_array(2.5, "x").dtype == np.float64
+
+
+@pytest.mark.parametrize(
+    ("value", "text"),
+    [
+        (np.ones(3, np.complex128), r"x must be real; got complex dtype complex128"),
+        (np.ones(3, bool), r"x must be numeric; got boolean dtype"),
+        (np.ones(3, np.float16), r"x must have dtype float64 or float32 .*; got dtype float16"),
+        (np.ones(3, np.longdouble), r"x must have dtype float64 or float32"),
+        (np.array(["a"]), r"x must be an array of real numbers; got an array of dtype <U1"),
+        (np.array([None]), r"x must be an array of real numbers"),
+        ([[1.0], [1.0, 2.0]], r"x must be an array of real numbers; got a ragged list"),
+        ("abc", r"x must be an array of real numbers; got str 'abc'"),
+    ],
+)
+def test_refused_kinds_of_data(value: object, text: str) -> None:
+    with pytest.raises(TypeError, match=text):
+        as_real_array(value, "x")  # type: ignore[arg-type]
+
+
+def test_trailing_shapes() -> None:
+    as_real_array(np.zeros((5, 3)), "w", trailing=(3,))
+    as_real_array(np.zeros((2, 4, 4)), "A", trailing=(-2, -2))
+    as_real_array(np.zeros((2, 7)), "p", trailing=(-1,))
+    with pytest.raises(ValueError, match=r"w must have shape \(\.\.\., 3\); got shape \(5, 2\)"):
+        as_real_array(np.zeros((5, 2)), "w", trailing=(3,))
+    with pytest.raises(
+        ValueError, match=r"A must have shape \(\.\.\., n, n\); got shape \(4, 3\)"
+    ):
+        as_real_array(np.zeros((4, 3)), "A", trailing=(-2, -2))
+    with pytest.raises(ValueError, match=r"R must have shape \(\.\.\., 3, 3\); got shape \(3,\)"):
+        as_real_array(np.zeros(3), "R", trailing=(3, 3))
+
+
+def test_finiteness() -> None:
+    with pytest.raises(ValueError, match=r"w must be finite; got inf at index \(1, 0\)"):
+        as_real_array(np.array([[0.0, 1.0], [np.inf, 0.0]]), "w")
+    out = as_real_array([np.nan], "w", finite=False)
+    assert np.isnan(out[0])
+
+
+def test_as_terms() -> None:
+    assert as_terms(0) == 0
+    assert as_terms(np.int32(7)) == 7
+    with pytest.raises(ValueError, match=r"terms must be a non-negative integer; got -1"):
+        as_terms(-1)
+    with pytest.raises(TypeError, match=r"terms must be a non-negative integer; got float 2.0"):
+        as_terms(2.0)
+    with pytest.raises(TypeError, match=r"N must be a non-negative integer; got True"):
+        as_terms(True, "N")
+
+
+def test_describe_and_result_dtype() -> None:
+    assert describe(np.zeros((2, 3))) == "an array of dtype float64 and shape (2, 3)"
+    assert describe([1, 2]) == "a list of shape (2,)"
+    assert describe((1, [1, 2])) == "a ragged tuple"
+    assert describe(None) == "NoneType"
+    assert result_dtype(np.zeros(1, np.float32), np.zeros(1)) == np.float64
