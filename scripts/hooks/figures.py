@@ -47,6 +47,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from mkdocs.plugins import event_priority
 from mkdocs.structure.files import File, Files
 from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
@@ -291,6 +292,8 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     return nav
 
 
+# Before plugins that copy page HTML (print-site saves each page for the print page).
+@event_priority(50)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     """Number the page's figures, add the download links, link ``\\figref``."""
     where = page.file.src_uri

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mkdocs.plugins import event_priority
 from mkdocs.structure.files import File, Files
 from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
@@ -49,17 +50,17 @@ KATEX_CSS = "assets/katex/katex.min.css"
 SHIM = "assets/javascripts/iframe-worker-shim.js"
 
 # What arithmatex (generic mode) emits for inline and display math.
-INLINE_RE = re.compile(r'<span class="arithmatex">\\\((.*?)\\\)</span>', re.S)
-DISPLAY_RE = re.compile(r'<div class="arithmatex">\\\[(.*?)\\\]</div>', re.S)
+INLINE_RE = re.compile(r'<span class="arithmatex">\\\((.*?)\\\)</span>', re.DOTALL)
+DISPLAY_RE = re.compile(r'<div class="arithmatex">\\\[(.*?)\\\]</div>', re.DOTALL)
 LABEL_RE = re.compile(r"\\label\{(eq:[A-Za-z0-9:_.-]+)\}")
 RESTATE_RE = re.compile(r"\\restate\{(eq:[A-Za-z0-9:_.-]+)\}")
 EQREF_RE = re.compile(r"\\eqref\{([^}]*)\}")
 # Display math in the Markdown source, once fenced code is removed.
-SOURCE_DISPLAY_RE = re.compile(r"\$\$(.+?)\$\$", re.S)
-FENCE_RE = re.compile(r"^([ \t]*)(`{3,}|~{3,}).*?^\1\2[ \t]*$", re.S | re.M)
+SOURCE_DISPLAY_RE = re.compile(r"\$\$(.+?)\$\$", re.DOTALL)
+FENCE_RE = re.compile(r"^([ \t]*)(`{3,}|~{3,}).*?^\1\2[ \t]*$", re.DOTALL | re.MULTILINE)
 # HTML regions where \eqref is shown as written, not linked.
-CODE_RE = re.compile(r"(<(pre|code)\b.*?</\2>)", re.S)
-H1_RE = re.compile(r"(<h1\b[^>]*>)", re.S)
+CODE_RE = re.compile(r"(<(pre|code)\b.*?</\2>)", re.DOTALL)
+H1_RE = re.compile(r"(<h1\b[^>]*>)", re.DOTALL)
 
 
 @dataclass
@@ -108,7 +109,8 @@ class Renderer:
     def render(self, items: list[tuple[str, bool]]) -> list[dict[str, str]]:
         if not items:
             return []
-        assert self.proc.stdin is not None and self.proc.stdout is not None
+        assert self.proc.stdin is not None
+        assert self.proc.stdout is not None
         request = {"items": [{"tex": tex, "display": display} for tex, display in items]}
         self.proc.stdin.write(json.dumps(request) + "\n")
         self.proc.stdin.flush()
@@ -224,8 +226,8 @@ def _collect_labels(source: str, page: Page, chapter: str | None) -> None:
             )
 
 
-MODULE_DIRECTIVE_RE = re.compile(r"^:::\s+(rodrigues(?:\.\w+)+)\s*$", re.M)
-NOTES_RE = re.compile(r"^Notes\n-+\n(.*?)(?=^\w[\w ]*\n-+\n|\Z)", re.M | re.S)
+MODULE_DIRECTIVE_RE = re.compile(r"^:::\s+(rodrigues(?:\.\w+)+)\s*$", re.MULTILINE)
+NOTES_RE = re.compile(r"^Notes\n-+\n(.*?)(?=^\w[\w ]*\n-+\n|\Z)", re.MULTILINE | re.DOTALL)
 
 
 def _collect_implementations(source: str, page: Page) -> None:
@@ -270,6 +272,8 @@ def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> st
     return markdown
 
 
+# Before plugins that copy page HTML (print-site saves each page for the print page).
+@event_priority(60)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     """Render the page's math, number its displays and link its equation references."""
     where = page.file.src_uri
@@ -312,7 +316,7 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
     results = _renderer().render(items)
 
     rendered: list[str] = []
-    for (tex, display), result in zip(items, results):
+    for (tex, _), result in zip(items, results, strict=True):
         if "error" in result:
             log.warning("%s: KaTeX could not render %s: %s", where, _excerpt(tex), result["error"])
             rendered.append(f'<code class="katex-error">{html.escape(tex)}</code>')
@@ -354,8 +358,10 @@ def _equation_html(
         href = get_relative_url(equation.page_url, page.url) + "#" + target
         return (
             f'<div class="equation equation-restated" data-label="{equation.label}">{body}'
+            f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
             f'<span class="equation-tools"><a class="equation-permalink" href="{href}" '
-            f'title="Equation ({number}) where it is derived">({number})</a></span></div>'
+            f'title="Equation ({number}) where it is derived">where ({number}) is derived'
+            f"</a></span></div>"
         )
     code = "".join(
         f'<a class="equation-code" href="{get_relative_url(impl.page_url, page.url)}'
@@ -366,6 +372,9 @@ def _equation_html(
     return (
         f'<div class="equation" id="{target}" data-label="{equation.label}" '
         f'data-number="{number}">{body}'
+        # Shown instead of KaTeX's tag on narrow screens, where a wide formula scrolls
+        # and would hide a tag at its right end.
+        f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
         f'<span class="equation-tools">{code}'
         f'<a class="equation-permalink" href="#{target}" '
         f'aria-label="Link to equation ({number})" title="Link to equation ({number})">#</a>'
@@ -393,7 +402,7 @@ def _link_eqrefs(text: str, page: Page) -> str:
         equation = STATE.equations.get(label)
         if equation is None:
             log.warning("%s: \\eqref{%s}: no such equation", page.file.src_uri, label)
-            return f'<span class="eqref eqref-missing">(??)</span>'
+            return '<span class="eqref eqref-missing">(??)</span>'
         href = get_relative_url(equation.page_url, page.url)
         href = ("" if href in (".", "./") else href) + "#" + anchor(label)
         if equation.page_url == page.url:

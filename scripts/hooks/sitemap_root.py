@@ -25,7 +25,10 @@ def on_post_build(config: Any, **kwargs: Any) -> None:
     if f"<loc>{root}</loc>" in text:
         return
     text, count = re.subn(
-        r"(<urlset\b[^>]*>)", rf"\1\n    <url>\n         <loc>{root}</loc>\n    </url>", text, 1
+        r"(<urlset\b[^>]*>)",
+        rf"\1\n    <url>\n         <loc>{root}</loc>\n    </url>",
+        text,
+        count=1,
     )
     if count != 1:
         raise ValueError(f"{path}: no <urlset> element")
