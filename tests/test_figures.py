@@ -183,6 +183,19 @@ def test_rebuild_in_another_process_is_byte_identical(built: Path, tmp_path: Pat
             assert again == (built / f"{name}.{ext}").read_bytes(), f"{name}.{ext}"
 
 
+def test_shared_math_text_layouts_change_no_byte(monkeypatch: pytest.MonkeyPatch) -> None:
+    from matplotlib import mathtext
+    from scripts.figures import style
+    from scripts.figures.build import render
+
+    assert style.SHARED_MATHTEXT  # the matplotlib of the lock file has the cache to share
+    # Log-axis tick labels and labels in math text: drawn with and without the sharing.
+    shared = style.svg_bytes(render("cancellation")[0])
+    monkeypatch.setattr(mathtext.MathTextParser, "_parse_cached", style._ORIGINAL["_parse_cached"])
+    alone = style.svg_bytes(render("cancellation")[0])
+    assert shared == alone
+
+
 def test_render_refuses_unknown_names() -> None:
     from scripts.figures.build import render
 
@@ -271,11 +284,11 @@ def test_euler_partial_sums_data(built: Path) -> None:
             partial = sum(
                 (mpmath.mpc(0, phi) ** k / mpmath.factorial(k) for k in range(n)), mpmath.mpc(0)
             )
-        assert float(row["re_partial_sum"]) == pytest.approx(float(partial.real), abs=1e-14)
-        assert float(row["im_partial_sum"]) == pytest.approx(float(partial.imag), abs=1e-14)
+        assert float(row["re_E_N"]) == pytest.approx(float(partial.real), abs=1e-14)
+        assert float(row["im_E_N"]) == pytest.approx(float(partial.imag), abs=1e-14)
         # The gap to e^{i phi} is the matrix series' spectral error (eq. truncation-error).
         gap, matrix = (
-            float(row["gap_to_exp_i_phi"]),
+            float(row["abs_exp_i_phi_minus_E_N"]),
             float(row["matrix_truncation_error_spectral"]),
         )
         if n >= 1:
@@ -300,13 +313,16 @@ def test_float64_hump_data(built: Path) -> None:
         assert float(row["naive_series_error"]) == pytest.approx(
             float64_sum_error(phi * AXIS, n), rel=1e-6
         )
-    # The inset's terms phi^k/k! at phi = 30, and where the hump peaks (k = 29 and 30).
+    # The inset's terms phi^k/k! at phi = 30 for k = 0..100 (its axis), and where the hump
+    # peaks (k = 29 and 30); the rows beyond the inset are NaN.
     terms = column(rows, "term_phi30_k")
-    for row in every(rows, 6):
+    shown = [row for row in rows if row["term_phi30_k"] != "nan"]
+    assert [int(row["k"]) for row in shown] == list(range(101))
+    for row in every(shown, 6):
         k = int(row["k"])
         exact = float(mpmath.mpf(30) ** k / mpmath.factorial(k))
         assert float(row["term_phi30_k"]) == pytest.approx(exact, rel=1e-13)
-    assert int(np.argmax(terms)) in (29, 30)
+    assert int(np.nanargmax(terms)) in (29, 30)
     # The naive error rises past 1e-2 at phi = 40; the remedies stay near eps.
     assert float(rows[-1]["naive_series_error"]) > 1e-2
     for key in ("reduced_angle_series_error", "scaling_and_squaring_error"):
@@ -509,6 +525,124 @@ def test_cache_retries_a_failed_build(
     assert len(calls) == 2
     assert hook.ensure_built(project, cache) == folder
     assert len(calls) == 2
+
+
+def _dead_pid() -> int:
+    """The pid of a process that has exited (and been reaped)."""
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()
+    return child.pid
+
+
+def test_cache_keeps_only_the_current_build(
+    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    calls: list[Path] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
+    cache = tmp_path / "cache"
+    first = hook.ensure_built(project, cache)
+    series = project / "src" / "rodrigues" / "series.py"
+    series.write_text("TERMS = 2\n")
+    second = hook.ensure_built(project, cache)
+    assert len(calls) == 2
+    assert first != second
+    # Only the current key's folder is left: no old key, no scratch folder.
+    assert sorted(p.name for p in cache.iterdir()) == [second.name]
+    # Going back to the first inputs builds again (it was pruned) and prunes the second.
+    series.write_text("TERMS = 1\n")
+    assert hook.ensure_built(project, cache) == first
+    assert len(calls) == 3
+    assert sorted(p.name for p in cache.iterdir()) == [first.name]
+    # Folders the cache did not make (and its bytecode folder) are never touched, and old
+    # keys left from before are pruned even when the current key is a cache hit.
+    (cache / hook.PYCACHE).mkdir()
+    (cache / "mine").mkdir()
+    stale = cache / ("0" * 20)
+    stale.mkdir()
+    assert hook.ensure_built(project, cache) == first
+    assert len(calls) == 3
+    assert sorted(p.name for p in cache.iterdir()) == sorted([first.name, hook.PYCACHE, "mine"])
+
+
+def test_cache_keeps_old_builds_when_the_new_one_fails(
+    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    calls: list[Path] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
+    cache = tmp_path / "cache"
+    first = hook.ensure_built(project, cache)
+    (project / "src" / "rodrigues" / "series.py").write_text("TERMS = 2\n")
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls, fail={"other"}))
+    second = hook.ensure_built(project, cache)
+    assert second is not None
+    assert first is not None
+    assert sorted(p.name for p in cache.iterdir()) == sorted([first.name, second.name])
+
+
+def test_cache_cleans_up_after_a_crashed_build(
+    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    cache = tmp_path / "cache"
+    key = hook.cache_key(project)
+
+    def crash(root: Path, out: Path) -> subprocess.CompletedProcess[str]:
+        out.mkdir(parents=True)
+        (out / "demo.svg").write_text("<svg")  # half written, then the hook process dies
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(hook, "run_builder", crash)
+    with pytest.raises(KeyboardInterrupt):
+        hook.ensure_built(project, cache)
+    assert list(cache.iterdir()) == []
+
+    def dies(root: Path, out: Path) -> subprocess.CompletedProcess[str]:
+        out.mkdir(parents=True)
+        (out / "demo.svg").write_text("<svg")  # the builder dies before its manifest
+        return subprocess.CompletedProcess([], -9, "", "Killed")
+
+    monkeypatch.setattr(hook, "run_builder", dies)
+    assert hook.ensure_built(project, cache) is None
+    assert list(cache.iterdir()) == []
+
+    # A process killed outright (SIGKILL, power cut) leaves its scratch folder: the next
+    # build removes it, since its process is gone, but not that of a live build.
+    dead = cache / f"{key}.partial-{_dead_pid()}"
+    live = cache / f"{key}.partial-{os.getppid()}"
+    for folder in (dead, live):
+        folder.mkdir()
+        (folder / "demo.svg").write_text("<svg")
+    calls: list[Path] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
+    target = hook.ensure_built(project, cache)
+    assert target is not None
+    assert not dead.exists()
+    assert live.exists()
+    # ... unless it is untouched for longer than any build takes (its pid was reused).
+    old = time.time() - hook.SCRATCH_MAX_AGE - 60
+    os.utime(live, (old, old))
+    assert hook.ensure_built(project, cache) == target
+    assert sorted(p.name for p in cache.iterdir()) == [target.name]
+
+
+def test_builder_keeps_its_bytecode_in_the_cache(
+    hook: ModuleType, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    seen: dict[str, Any] = {}
+
+    def run(args: list[str], **kwargs: Any) -> subprocess.CompletedProcess[str]:
+        seen.update(kwargs, args=args)
+        return subprocess.CompletedProcess(args, 0, "", "")
+
+    monkeypatch.setenv("PYTHONDONTWRITEBYTECODE", "1")
+    monkeypatch.setattr(hook.subprocess, "run", run)
+    out = tmp_path / "cache" / "key.partial-1"
+    hook.run_builder(ROOT, out)
+    env = seen["env"]
+    # Bytecode is written (so the next key does not compile matplotlib again), but under
+    # the cache, never next to the sources that `mkdocs serve` watches.
+    assert "PYTHONDONTWRITEBYTECODE" not in env
+    assert env["PYTHONPYCACHEPREFIX"] == str(tmp_path / "cache" / hook.PYCACHE)
+    assert seen["args"][1:4] == ["-m", "scripts.figures", "--out"]
 
 
 def test_cache_key_of_the_repository_covers_library_and_figures(hook: ModuleType) -> None:

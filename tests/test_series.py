@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 
 import mpmath
@@ -14,6 +15,7 @@ from hypothesis import strategies as st
 
 from rodrigues.cross import hat
 from rodrigues.series import (
+    SeriesOverflowError,
     euler_partial_sums,
     euler_series,
     expm_series,
@@ -322,3 +324,134 @@ def test_bad_shapes_and_values() -> None:
         expm_series("abc", 3)
     with pytest.raises(TypeError, match="phi must be numeric; got boolean"):
         one_minus_cos_series(True, 3)
+
+
+# --- overflow ----------------------------------------------------------------------------------
+
+FLOAT64_MAX = float(np.finfo(np.float64).max)
+
+
+def first_overflowing_k(phi: float, limit: float) -> int | None:
+    """The first k at which the recurrence t_k = (t_{k-1} phi) / k leaves [-limit, limit]
+    in exact arithmetic (t_{k-1} phi exceeds it; t_k <= t_{k-1} phi from k = 1 on), or None
+    if it never does (the terms shrink for good once k > phi)."""
+    with mpmath.workdps(40):
+        x, t = mpmath.mpf(abs(phi)), mpmath.mpf(1)
+        for k in range(1, int(2 * abs(phi)) + 10):
+            if t * x > limit:
+                return k
+            t = t * x / k
+        return None
+
+
+def reported_k(message: str) -> int:
+    found = re.search(r"at k = (\d+)", message)
+    assert found is not None, message
+    return int(found.group(1))
+
+
+def test_overflow_is_an_overflow_error_and_a_value_error() -> None:
+    assert issubclass(SeriesOverflowError, OverflowError)
+    assert issubclass(SeriesOverflowError, ValueError)
+
+
+@pytest.mark.parametrize(
+    ("func", "what"),
+    [
+        (sin_series, r"phi\^k/k!"),
+        (one_minus_cos_series, r"phi\^k/k!"),
+        (euler_series, r"\(i phi\)\^k/k!"),
+        (euler_partial_sums, r"\(i phi\)\^k/k!"),
+    ],
+)
+def test_scalar_series_raise_on_overflow_naming_the_angle(
+    func: Callable[..., object], what: str
+) -> None:
+    # pytest turns numpy's RuntimeWarnings into errors: the call must raise ours instead.
+    phis = np.array([[0.5, 1.0], [-800.0, 2.0]])
+    with pytest.raises(SeriesOverflowError) as info:
+        func(phis, 2000)
+    message = str(info.value)
+    assert "phi is too large to sum the series in float64" in message
+    assert "phi = -800.0 at index (1, 0)" in message
+    assert re.search(what, message), message
+    # The term at which it happens is where the exact recurrence first exceeds float64.
+    exact = first_overflowing_k(800.0, FLOAT64_MAX)
+    assert exact is not None
+    assert abs(reported_k(message) - exact) <= 2
+    # Caught by either clause, as documented.
+    with pytest.raises(ValueError, match="phi"):
+        func(800.0, 2000)
+    with pytest.raises(OverflowError, match=re.escape("phi = 800.0;")):
+        func(800.0, 2000)
+
+
+def test_overflow_threshold_follows_the_size_of_the_terms() -> None:
+    # Below the threshold the terms fit, and the float64 sums are what they always were:
+    # a finite number near the exact partial sum (with the hump's rounding error).
+    for phi in (300.0, 700.0, 707.0):
+        assert first_overflowing_k(phi, FLOAT64_MAX) is None  # not in exact arithmetic
+        want, absum = mp_partial(phi, 2000, None)
+        got = complex(euler_series(phi, 2000))
+        assert abs(got - complex(want)) <= 2002 * EPS * float(absum)
+        assert np.isfinite(sin_series(phi, 2000))
+    # Above it, a term computed by the recurrence does not fit: refused.
+    for phi in (708.0, 1e4):
+        assert first_overflowing_k(phi, FLOAT64_MAX) is not None
+        with pytest.raises(SeriesOverflowError, match=re.escape(f"phi = {phi!r};")):
+            sin_series(phi, int(3 * phi))
+    # Few terms of a large angle never reach the large ones: no overflow, the exact sum.
+    assert float(sin_series(1e6, 2)) == 1e6
+    assert float(one_minus_cos_series(1e6, 4)) == pytest.approx(5e11, rel=2 * EPS)
+
+
+def test_float32_overflows_at_its_own_range() -> None:
+    limit = float(np.finfo(np.float32).max)
+    assert first_overflowing_k(100.0, limit) is not None
+    assert first_overflowing_k(80.0, limit) is None
+    with pytest.raises(SeriesOverflowError, match=r"float32: phi = 100\.0;.*3\.403e\+38"):
+        one_minus_cos_series(np.float32(100.0), 300)
+    z = euler_series(np.float32(80.0), 300)  # its terms stay below 3.4e38
+    assert z.dtype == np.complex64
+    assert np.isfinite(z)
+
+
+def test_regrouped_series_names_omega_and_its_angle() -> None:
+    omega = np.array([[0.0, 0.0, 1.0], [480.0, 0.0, -640.0]])  # angles 1 and 800
+    with pytest.raises(SeriesOverflowError) as info:
+        regrouped_series(omega, 2000)
+    message = str(info.value)
+    assert "omega is too large to sum the series in float64" in message
+    assert "angle |omega| = 800.0 at index (1,)" in message
+
+
+def test_expm_series_of_a_large_rotation_raises() -> None:
+    omega = np.array([0.0, 600.0, 500.0]) * (800.0 / math.hypot(600.0, 500.0))
+    with pytest.raises(SeriesOverflowError) as info:
+        expm_series(hat(omega), 2000)
+    message = str(info.value)
+    # The spectral norm of [omega]x is the angle.
+    assert re.search(r"A is too large .* spectral norm \|\|A\|\|_2 = 800(\.0*)?;", message)
+    exact = first_overflowing_k(800.0, FLOAT64_MAX)
+    assert exact is not None
+    assert abs(reported_k(message) - exact) <= 2
+    # The same rotation with fewer terms, or a smaller angle, is summed as before.
+    r = expm_series(hat(omega / 4), 800)
+    assert np.isfinite(r).all()
+
+
+def test_expm_series_of_huge_matrices_raises_at_the_first_bad_one() -> None:
+    batch = np.zeros((3, 2, 2))
+    batch[0] = [[0.0, 1.0], [-1.0, 0.0]]
+    batch[1] = [[1e160, 0.0], [0.0, 1e160]]  # A^2 = 1e320 I overflows float64
+    batch[2] = [[1e200, 1.0], [0.0, 0.0]]
+    with pytest.raises(SeriesOverflowError) as info:
+        expm_series(batch, 3)
+    message = str(info.value)
+    assert "spectral norm ||A||_2 = 1e+160 at index (1,)" in message
+    assert "computing the term A^k/k! at k = 2 overflows" in message
+    # Two terms only (I + A) are representable, and are summed as before.
+    assert np.array_equal(expm_series(batch, 2), np.eye(2) + batch)
+    # A single huge matrix: no index in the message.
+    with pytest.raises(SeriesOverflowError, match=r"= 1e\+200; computing the term"):
+        expm_series(batch[2], 5)

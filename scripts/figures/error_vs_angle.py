@@ -36,12 +36,15 @@ def error_vs_angle(lib: ModuleType) -> tuple[Figure, Table]:
         "float64_summed_error_spectral": [],
     }
     fig, ax = style.new_figure(height=4.6)
+    # The float64 sums, all numbers of terms at each measured angle: one high-precision
+    # reference per angle (rows: angles, columns: TERMS).
+    sums = np.array([summed_error(lib, phi * AXIS, TERMS) for phi in ANGLES[MEASURED]])
     for i, n in enumerate(TERMS):
         colour = style.cycle(i)
         exact = np.asarray(lib.error.truncation_error(ANGLES, n), dtype=float)
         bound = np.asarray(lib.error.lagrange_bound(ANGLES, n), dtype=float)
         measured = np.full(ANGLES.shape, np.nan)
-        measured[MEASURED] = [summed_error(lib, phi * AXIS, [n])[0] for phi in ANGLES[MEASURED]]
+        measured[MEASURED] = sums[:, i]
         ax.loglog(ANGLES, exact, color=colour, label=f"$N = {n}$")
         ax.loglog(ANGLES, bound, color=colour, linestyle=(0, (4, 2.5)), linewidth=1.4)
         ax.loglog(

@@ -1,11 +1,12 @@
 r"""Figure ``euler-partial-sums``: the partial sums of $e^{i\phi}$ walk to the unit circle.
 
 Each term $(i\phi)^k/k!$ of Euler's series is a quarter turn from the one before, so the
-partial sums $S_N = \sum_{k<N} (i\phi)^k/k!$ (:func:`rodrigues.series.euler_partial_sums`)
-trace a polygonal spiral that closes in on $e^{i\phi}$. The gap left after the last step
-drawn is annotated with :func:`rodrigues.error.truncation_error`, the spectral-norm error of
-the matrix series with the same number of terms: the two are the same number,
-\eqref{eq:truncation-error}.
+partial sums $E_N(\phi) = \sum_{k<N} (i\phi)^k/k!$ (:func:`rodrigues.series.euler_partial_sums`;
+the page calls them $E_N$, keeping $S_N$ for the matrix partial sums) trace a polygonal spiral
+that closes in on $e^{i\phi}$. The gap $|e^{i\phi} - E_N|$ left after the last step drawn is
+annotated together with :func:`rodrigues.error.truncation_error`, the spectral-norm error
+$\|e^{\phi[\mathbf n]_\times} - S_N\|_2$ of the matrix series with the same number of terms:
+the two are the same number, \eqref{eq:truncation-error}.
 """
 
 from __future__ import annotations
@@ -37,9 +38,9 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
     data = {
         "phi": np.full(terms.shape, ANGLE),
         "terms": terms,
-        "re_partial_sum": sums.real,
-        "im_partial_sum": sums.imag,
-        "gap_to_exp_i_phi": gaps,
+        "re_E_N": sums.real,
+        "im_E_N": sums.imag,
+        "abs_exp_i_phi_minus_E_N": gaps,
         "matrix_truncation_error_spectral": matrix_error,
     }
 
@@ -61,23 +62,25 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
         away = z - target
         offset = 0.2 * away / abs(away)
         ax.annotate(
-            f"$S_{{{n}}}$",
+            f"$E_{{{n}}}$",
             (z.real, z.imag),
             xytext=(z.real + offset.real, z.imag + offset.imag),
             ha="center",
             va="center",
             fontsize=13,
-            color=style.BLUE,
+            color=style.INK,  # text in the ink grey: about 4:1 on both page colours
         )
-    ax.annotate(
-        "$0$",
-        (0, 0),
-        xytext=(-0.1, -0.16),
-        ha="center",
-        va="center",
-        fontsize=12,
-    )
 
+    # E_0 = 0, the empty sum: below the first step, right of the imaginary axis.
+    ax.annotate(
+        "$E_0 = 0$",
+        (0.0, 0.0),
+        xytext=(0.05, -0.17),
+        ha="left",
+        va="center",
+        fontsize=13,
+        color=style.INK,
+    )
     ax.plot(
         [target.real], [target.imag], marker="*", markersize=11, color=style.VERMILION, zorder=1
     )
@@ -109,7 +112,7 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
         0.5,
         (
             f"after $N = {TERMS}$ terms:\n"
-            rf"$|e^{{i\phi}} - S_{{{TERMS}}}| = {gaps[TERMS]:.4f}$" + "\n"
+            rf"$|e^{{i\phi}} - E_{{{TERMS}}}| = {gaps[TERMS]:.4f}$" + "\n"
             rf"$\|e^{{\phi[\mathbf{{n}}]_\times}} - S_{{{TERMS}}}\|_2 = {gap:.4f}$"
         ),
         ha="left",

@@ -31,6 +31,8 @@ ANGLES = np.linspace(0.25, 40.0, 160)
 SCALED_TERMS = 18
 #: The angle whose terms phi^k/k! the inset shows (the hump itself).
 HUMP_ANGLE = 30.0
+#: The largest k of the inset (its horizontal axis ends there).
+HUMP_TERMS = 100
 
 
 def _scaled_and_squared(lib: ModuleType, omega: np.ndarray, phi: float) -> np.ndarray:
@@ -66,9 +68,14 @@ def float64_hump(lib: ModuleType) -> tuple[Figure, Table]:
         squared.append(errors[2])
         closed.append(errors[3])
         model.append(float(lib.error.rounding_error_model(phi, int(n))))
-    # The terms phi^k/k! (the Lagrange bound's value at N = k) for the inset, k = 0, 1, ...
+    # The terms phi^k/k! (the Lagrange bound's value at N = k) for the inset, k = 0, 1, ...,
+    # HUMP_TERMS (the inset's range); the table's remaining rows are NaN. Each value costs k
+    # steps, so the range is kept to what is drawn.
     powers = np.arange(len(ANGLES))
-    hump = np.array([float(lib.error.lagrange_bound(HUMP_ANGLE, int(k))) for k in powers])
+    hump = np.full(powers.shape, np.nan)
+    hump[: HUMP_TERMS + 1] = [
+        float(lib.error.lagrange_bound(HUMP_ANGLE, int(k))) for k in range(HUMP_TERMS + 1)
+    ]
     data = {
         "phi": ANGLES,
         "terms": terms,
@@ -135,9 +142,9 @@ def float64_hump(lib: ModuleType) -> tuple[Figure, Table]:
 
     inset = ax.inset_axes((0.64, 0.33, 0.34, 0.24))
     inset.semilogy(powers, hump, color=style.VERMILION, linewidth=1.8)
-    top = int(np.argmax(hump))
+    top = int(np.nanargmax(hump))
     inset.plot([top], [hump[top]], marker="o", color=style.VERMILION)
-    inset.set_xlim(0, 100)
+    inset.set_xlim(0, HUMP_TERMS)
     inset.set_xticks([0, 30, 60, 90])
     inset.set_ylim(1e-2, 1e15)
     inset.set_yticks([1e0, 1e12])

@@ -37,11 +37,15 @@ def truncation_vs_terms(lib: ModuleType) -> tuple[Figure, Table]:
         "float64_summed_error_spectral": [],
     }
     fig, ax = style.new_figure(height=4.6)
+    angles = np.array(ANGLES)
+    # One call per quantity for all six angles (every function broadcasts over phi): the
+    # exact error for every N at once, the bound once per N (rows: angles).
+    every = np.asarray(lib.error.truncation_error(angles, int(TERMS[-1]), every=True))
+    bounds = np.stack([np.asarray(lib.error.lagrange_bound(angles, int(n))) for n in TERMS], 1)
     for i, (phi, label) in enumerate(zip(ANGLES, ANGLE_LABELS, strict=True)):
         colour = style.cycle(i)
-        every = lib.error.truncation_error(phi, int(TERMS[-1]), every=True)
-        exact = np.asarray(every, dtype=float)[TERMS]
-        bound = np.array([float(lib.error.lagrange_bound(phi, int(n))) for n in TERMS])
+        exact = every[i, TERMS].astype(float)
+        bound = bounds[i].astype(float)
         measured = summed_error(lib, phi * AXIS, TERMS)
         ax.semilogy(TERMS, exact, color=colour, label=rf"$\phi = {label}$")
         ax.semilogy(TERMS, bound, color=colour, linestyle=(0, (4, 2.5)), linewidth=1.4)

@@ -6,10 +6,14 @@ One job: the figures. In order of the build's events:
   that a ``mkdocs serve`` rebuild always imports the current library and figure sources) into
   ``.cache/figures/<key>/``, where the key hashes every input of the figures: the library
   sources (``src/rodrigues``), the figure sources and style (``scripts/figures``) and the
-  versions of Python, numpy, mpmath and matplotlib. An unchanged key reuses the cache. Each
+  versions of Python, numpy, mpmath and matplotlib. An unchanged key reuses the cache; once
+  the current key's figures are there, the folders of every other key are deleted, and so
+  are the scratch folders of builds that died (their process is gone). Each
   ``NAME.svg`` and ``NAME.csv`` is added to the site as a generated file ``figures/NAME.svg``,
   ``figures/NAME.csv``; nothing is written into ``docs/``, so ``mkdocs serve`` never reacts to
-  its own output. ``RODRIGUES_FIGURE_CACHE`` moves the cache elsewhere.
+  its own output. ``RODRIGUES_FIGURE_CACHE`` moves the cache elsewhere. The builder's
+  bytecode goes to ``pycache/`` in the cache (``PYTHONPYCACHEPREFIX``), so that a new key
+  does not compile matplotlib again, nor write ``.pyc`` files where ``mkdocs serve`` looks.
 * ``on_serve``: ``src/`` and ``scripts/figures`` are watched, so an edit of the library or of
   a figure rebuilds the site, and with it (new key) the figures.
 * ``on_nav``: the figures of every page are collected from the Markdown sources in ``nav``
@@ -31,6 +35,7 @@ figure with no caption or no ``fig-`` id, a duplicate id on one page, a failed f
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import html
 import json
@@ -63,8 +68,14 @@ CACHE = Path(os.environ.get("RODRIGUES_FIGURE_CACHE") or ROOT / ".cache" / "figu
 KEY_SOURCES = ("src/rodrigues", "scripts/figures")
 #: Distributions whose versions are inputs of the figures.
 KEY_PACKAGES = ("numpy", "mpmath", "matplotlib")
-#: Cached builds kept besides the current one (for switching back and forth between edits).
-KEEP_OLD = 3
+#: The folder of the cache where the builder's bytecode is kept (never pruned).
+PYCACHE = "pycache"
+#: Names of the folders in the cache: a finished build, and a build in progress.
+KEY_DIR_RE = re.compile(r"^[0-9a-f]{20}$")
+SCRATCH_DIR_RE = re.compile(r"^[0-9a-f]{20}\.partial-(?P<pid>[0-9]+)$")
+#: A scratch folder untouched for this long belongs to a dead build even if its pid lives
+#: (the number was reused); a real build takes a minute, not an hour.
+SCRATCH_MAX_AGE = 3600.0
 SITE_DIR = "figures"
 MANIFEST = "manifest.json"
 
@@ -130,8 +141,13 @@ def cache_key(root: Path = ROOT) -> str:
 
 def run_builder(root: Path, out: Path) -> subprocess.CompletedProcess[str]:
     """Run ``python -m scripts.figures --out OUT`` in ``root`` (a fresh interpreter)."""
-    # No bytecode: `mkdocs serve` watches scripts/ and would rebuild once more for new .pyc.
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONDONTWRITEBYTECODE="1")
+    env = dict(os.environ, MPLBACKEND="Agg")
+    # Bytecode under the cache, not next to the sources: `mkdocs serve` watches scripts/ and
+    # would rebuild once more for new .pyc files there. Kept, it saves the next build the
+    # compilation of matplotlib and numpy (a second or two of CPU on every new key) where
+    # PYTHONDONTWRITEBYTECODE is set or site-packages is read-only.
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(out.parent / PYCACHE)
     # The library is imported from the sources the cache key hashed, installed or not.
     paths = [str(root / "src"), str(root), *filter(None, [env.get("PYTHONPATH")])]
     env["PYTHONPATH"] = os.pathsep.join(paths)
@@ -163,40 +179,76 @@ def ensure_built(root: Path = ROOT, cache: Path = CACHE) -> Path | None:
     target = cache / key
     manifest = _read_manifest(target)
     if manifest is not None and not manifest.get("failed"):
+        _prune(cache, keep=target)
         return target
     cache.mkdir(parents=True, exist_ok=True)
+    _remove_dead_scratch(cache)
     scratch = cache / f"{key}.partial-{os.getpid()}"
     shutil.rmtree(scratch, ignore_errors=True)
     start = time.perf_counter()
-    proc = run_builder(root, scratch)
-    STATE.builds += 1
-    manifest = _read_manifest(scratch)
-    if proc.returncode != 0 or manifest is None or manifest.get("failed"):
-        tail = "\n".join((proc.stderr or proc.stdout or "").strip().splitlines()[-40:])
-        log.warning("building the figures failed (exit %s):\n%s", proc.returncode, tail)
-        if manifest is None:
-            shutil.rmtree(scratch, ignore_errors=True)
-            return None
-    shutil.rmtree(target, ignore_errors=True)
     try:
-        scratch.rename(target)
-    except OSError:
-        # A parallel build with the same inputs got there first: its result is as good.
+        proc = run_builder(root, scratch)
+        STATE.builds += 1
+        manifest = _read_manifest(scratch)
+        if proc.returncode != 0 or manifest is None or manifest.get("failed"):
+            tail = "\n".join((proc.stderr or proc.stdout or "").strip().splitlines()[-40:])
+            log.warning("building the figures failed (exit %s):\n%s", proc.returncode, tail)
+            if manifest is None:
+                return None
+        shutil.rmtree(target, ignore_errors=True)
+        # If a parallel build with the same inputs got there first, its result is as good.
+        with contextlib.suppress(OSError):
+            scratch.rename(target)
+    finally:
+        # Whatever happened (a failed build, an exception, Ctrl-C in `mkdocs serve`), no
+        # half-written folder is left behind by this process.
         shutil.rmtree(scratch, ignore_errors=True)
     log.info("figures built in %.1f s into %s", time.perf_counter() - start, target)
-    _prune(cache, keep=target)
+    if not manifest.get("failed"):
+        _prune(cache, keep=target)
     return target
 
 
+def _process_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # it exists, owned by someone else
+    except OSError:
+        return False
+    return True
+
+
+def _remove_dead_scratch(cache: Path) -> None:
+    """Remove the scratch folders of builds whose process is gone (or that are very old)."""
+    now = time.time()
+    for path in cache.iterdir():
+        match = SCRATCH_DIR_RE.match(path.name)
+        if match is None or not path.is_dir():
+            continue
+        try:
+            age = now - path.stat().st_mtime
+        except OSError:
+            continue
+        if not _process_alive(int(match.group("pid"))) or age > SCRATCH_MAX_AGE:
+            shutil.rmtree(path, ignore_errors=True)
+
+
 def _prune(cache: Path, keep: Path) -> None:
-    """Remove all but the newest few cached builds (never ``keep``), and stale scratch."""
-    old = [p for p in cache.iterdir() if p.is_dir() and p != keep]
-    scratch = [p for p in old if ".partial-" in p.name]
-    done = sorted(set(old) - set(scratch), key=lambda p: p.stat().st_mtime, reverse=True)
-    # A scratch folder older than an hour belongs to a build that died.
-    stale = [p for p in scratch if time.time() - p.stat().st_mtime > 3600]
-    for path in done[KEEP_OLD:] + stale:
-        shutil.rmtree(path, ignore_errors=True)
+    """Keep only the build ``keep``: remove every other key's folder and dead scratch.
+
+    Only folders named like the cache's own are touched (a key, or a key's scratch), never
+    ``pycache/`` or anything else someone put there. A scratch folder of a live process is a
+    build in progress (another ``mkdocs`` in the same tree) and is left alone.
+    """
+    for path in cache.iterdir():
+        if path != keep and KEY_DIR_RE.match(path.name) and path.is_dir():
+            shutil.rmtree(path, ignore_errors=True)
+    _remove_dead_scratch(cache)
 
 
 # ---------------------------------------------------------------------------------------

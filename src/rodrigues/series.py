@@ -15,14 +15,21 @@ $k < N$ and ``one_minus_cos_series(phi, N)`` the even $2 \le k < N$, which makes
 
 Dtypes follow :mod:`rodrigues._validation`: ``float64`` and ``float32`` input is summed in its
 own precision and returned in the same dtype (the complex results of :func:`euler_series` are
-``complex128`` and ``complex64``), integers are promoted to ``float64``. When a term
-overflows, the result holds infinities or NaNs and numpy warns, as for any float computation
-whose value leaves the range.
+``complex128`` and ``complex64``), integers are promoted to ``float64``.
+
+The terms $|\phi|^k/k!$ grow to about $e^{|\phi|}/\sqrt{2\pi|\phi|}$ before they shrink, and
+the recurrence $t_k = t_{k-1}\phi/k$ multiplies by $\phi$ before it divides by $k$, so for a
+large enough argument (about $|\phi| > 707$ in ``float64``, $|\phi| > 87$ in ``float32``, and
+sooner for matrices with huge entries, whose products overflow on the way) a term or a partial
+sum leaves the dtype's range. Rather than return infinities or NaNs with numpy warnings, every function here
+then raises :class:`SeriesOverflowError` (an :class:`OverflowError` and a :class:`ValueError`),
+naming the argument, the value (the angle for the scalar series) and the term $k$ at which it
+happened. Nothing is rescaled or rerouted to another method: the series is the object studied.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,6 +38,7 @@ from rodrigues._validation import as_real_array, as_terms
 from rodrigues.cross import hat
 
 __all__ = [
+    "SeriesOverflowError",
     "euler_partial_sums",
     "euler_series",
     "expm_series",
@@ -41,6 +49,78 @@ __all__ = [
 
 _FloatArray = NDArray[np.floating[Any]]
 _ComplexArray = NDArray[np.complexfloating[Any, Any]]
+
+
+class SeriesOverflowError(OverflowError, ValueError):
+    r"""A term or a partial sum of a series does not fit in the floating-point dtype.
+
+    Raised by every function of :mod:`rodrigues.series` instead of returning infinities or
+    NaNs. It is an :class:`OverflowError` (the result is out of range, as for
+    ``math.exp(1000)``) and a :class:`ValueError` (the argument's value is too large for the
+    series in its dtype), so either ``except`` clause catches it. The message names the
+    argument, its offending value and the term $k$ of the series at which the overflow
+    happened.
+    """
+
+
+def _first_bad(ok: NDArray[np.bool_]) -> tuple[int, ...]:
+    """The index of the first ``False`` in ``ok`` (whose shape is the batch shape)."""
+    return tuple(int(i) for i in np.argwhere(~ok)[0])
+
+
+def _at(index: tuple[int, ...]) -> str:
+    return f" at index {index}" if index else ""
+
+
+def _overflow(
+    name: str,
+    value: str,
+    k: int,
+    dtype: np.dtype[Any],
+    *,
+    term_overflowed: bool,
+    what: str,
+    growth: str = "|phi|^k/k! up to k = |phi|",
+) -> NoReturn:
+    """Raise :class:`SeriesOverflowError` for the term ``k`` of a series."""
+    real = np.finfo(dtype)
+    where = (
+        f"computing the term {what} at k = {k}"
+        if term_overflowed
+        else f"the partial sum up to k = {k}"
+    )
+    msg = (
+        f"{name} is too large to sum the series in {real.dtype}: {value}; {where} overflows "
+        f"(the largest {real.dtype} is {float(real.max):.4g}). The terms grow like "
+        f"{growth} before they shrink; for the rotation itself use rodrigues.exp"
+    )
+    raise SeriesOverflowError(msg)
+
+
+def _check_scalar_sum(
+    total: NDArray[Any],
+    term: NDArray[Any],
+    k: int,
+    x: _FloatArray,
+    *,
+    name: str,
+    angle: str,
+    what: str = "phi^k/k!",
+) -> None:
+    """Raise if the partial sum ``total`` of a scalar series at ``x`` is not finite."""
+    ok = np.isfinite(total)
+    if ok.all():
+        return
+    index = _first_bad(ok)
+    value = f"{angle} = {float(x[index])!r}{_at(index)}"
+    _overflow(
+        name,
+        value,
+        k,
+        x.dtype,
+        term_overflowed=not bool(np.isfinite(term[index])),
+        what=what,
+    )
 
 
 def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
@@ -67,6 +147,14 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
     ValueError
         If ``A`` is not a (batch of) square matrices or is not finite, or ``terms`` is
         negative.
+    SeriesOverflowError
+        If a term $A^k/k!$ (or the product $T_{k-1}A$ it is computed from) or a partial sum
+        overflows the dtype, which happens when $\|A\|$ is large (for
+        $A = [\boldsymbol\omega]_\times$ the terms peak near
+        $e^{\phi}/\sqrt{2\pi\phi}$, so at about $\phi > 707$ in ``float64``) or its entries
+        are huge. The message gives the index of the first such matrix in the batch, its
+        spectral norm and $k$. A subclass of :class:`OverflowError` and of
+        :class:`ValueError`.
 
     Notes
     -----
@@ -118,10 +206,33 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
         return total
     term = np.broadcast_to(np.eye(a.shape[-1], dtype=a.dtype), a.shape).copy()
     total += term
-    for k in range(1, n_terms):
-        term = (term @ a) / a.dtype.type(k)
-        total += term
+    # Overflow is detected on the partial sums (an infinite or NaN term makes the sum so)
+    # and reported, instead of numpy's warnings and a meaningless result.
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(1, n_terms):
+            term = (term @ a) / a.dtype.type(k)
+            total += term
+            ok = np.asarray(np.isfinite(total).all(axis=(-2, -1)))
+            if not ok.all():
+                _matrix_overflow(a, term, ok, k)
     return total
+
+
+def _matrix_overflow(a: _FloatArray, term: _FloatArray, ok: NDArray[np.bool_], k: int) -> NoReturn:
+    index = _first_bad(ok)
+    with np.errstate(all="ignore"):
+        norm = float(np.linalg.norm(a[index].astype(np.float64), ord=2))
+    value = f"spectral norm ||A||_2 = {norm:.6g}{_at(index)}"
+    term_overflowed = not bool(np.isfinite(term[index]).all())
+    _overflow(
+        "A",
+        value,
+        k,
+        a.dtype,
+        term_overflowed=term_overflowed,
+        what="A^k/k!",
+        growth="||A||^k/k! up to k = ||A||",
+    )
 
 
 def _phi_array(phi: ArrayLike) -> _FloatArray:
@@ -129,14 +240,33 @@ def _phi_array(phi: ArrayLike) -> _FloatArray:
 
 
 def _scalar_terms(phi: _FloatArray, n_terms: int) -> list[_FloatArray]:
-    """The unsigned terms phi^k / k!, k = 0..n_terms-1, by t_k = t_{k-1} phi / k."""
+    """The unsigned terms phi^k / k!, k = 0..n_terms-1, by t_k = t_{k-1} phi / k.
+
+    A term that overflows is infinite (no warning); the callers check what they sum.
+    """
     out: list[_FloatArray] = []
     term = np.ones(phi.shape, dtype=phi.dtype)
-    for k in range(n_terms):
-        if k > 0:
-            term = term * phi / phi.dtype.type(k)
-        out.append(term)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(n_terms):
+            if k > 0:
+                term = term * phi / phi.dtype.type(k)
+            out.append(term)
     return out
+
+
+def _alternating_sum(
+    x: _FloatArray, n_terms: int, parity: int, name: str, angle: str
+) -> _FloatArray:
+    """s_N (parity 1) or c_N (parity 0) at x: the signed terms of one parity, k >= parity + 1."""
+    total = np.zeros(x.shape, dtype=x.dtype)
+    first = 1 if parity == 1 else 2
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k, t in enumerate(_scalar_terms(x, n_terms)):
+            if k < first or k % 2 != parity:
+                continue
+            total = total + t if k % 4 == first else total - t
+            _check_scalar_sum(total, t, k, x, name=name, angle=angle)
+    return np.asarray(total)
 
 
 def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
@@ -161,6 +291,11 @@ def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
         If ``phi`` is not real numeric data or ``terms`` is not an integer.
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
+    SeriesOverflowError
+        If a term $|\phi|^k/k!$ that is summed, or the partial sum, overflows the dtype
+        (about $|\phi| > 707$ in ``float64``, $|\phi| > 87$ in ``float32``, when enough
+        terms are kept to reach the largest ones). The message names the first such angle,
+        its index and $k$. A subclass of :class:`OverflowError` and :class:`ValueError`.
 
     Notes
     -----
@@ -180,12 +315,7 @@ def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
     True
     """
     x = _phi_array(phi)
-    n_terms = as_terms(terms)
-    total = np.zeros(x.shape, dtype=x.dtype)
-    for k, t in enumerate(_scalar_terms(x, n_terms)):
-        if k % 2 == 1:
-            total = total + t if k % 4 == 1 else total - t
-    return np.asarray(total)
+    return _alternating_sum(x, as_terms(terms), 1, "phi", "phi")
 
 
 def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
@@ -210,6 +340,9 @@ def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
         If ``phi`` is not real numeric data or ``terms`` is not an integer.
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
+    SeriesOverflowError
+        If a term $\phi^k/k!$ that is summed, or the partial sum, overflows the dtype (see
+        :func:`sin_series`). A subclass of :class:`OverflowError` and :class:`ValueError`.
 
     Notes
     -----
@@ -229,12 +362,7 @@ def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
     True
     """
     x = _phi_array(phi)
-    n_terms = as_terms(terms)
-    total = np.zeros(x.shape, dtype=x.dtype)
-    for k, t in enumerate(_scalar_terms(x, n_terms)):
-        if k >= 2 and k % 2 == 0:
-            total = total + t if k % 4 == 2 else total - t
-    return np.asarray(total)
+    return _alternating_sum(x, as_terms(terms), 0, "phi", "phi")
 
 
 def _norm3(w: _FloatArray) -> _FloatArray:
@@ -266,6 +394,11 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     ValueError
         If ``omega`` does not have shape ``(..., 3)``, is not finite, or ``terms`` is
         negative.
+    SeriesOverflowError
+        If a summed term $\phi^k/k!$ of $s_N$ or $c_N$ or a partial sum overflows the
+        dtype, $\phi = \|\boldsymbol\omega\|$ (see
+        :func:`sin_series`); the message names the angle and the index of the first such
+        vector. A subclass of :class:`OverflowError` and :class:`ValueError`.
 
     Notes
     -----
@@ -296,13 +429,16 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     w = as_real_array(omega, "omega", trailing=(3,))
     n_terms = as_terms(terms)
     phi = _norm3(w)
-    s = sin_series(phi, n_terms)
-    c = one_minus_cos_series(phi, n_terms)
+    s = _alternating_sum(phi, n_terms, 1, "omega", "angle |omega|")
+    c = _alternating_sum(phi, n_terms, 0, "omega", "angle |omega|")
     safe = np.where(phi > 0, phi, np.ones_like(phi))
     axis = np.where((phi > 0)[..., None], w / safe[..., None], np.zeros_like(w))
     k1 = hat(axis)
     k2 = k1 @ k1
     eye = np.eye(3, dtype=w.dtype) if n_terms >= 1 else np.zeros((3, 3), dtype=w.dtype)
+    # s_N and c_N were checked: they stay far below the top of the range (the terms they
+    # are summed from overflow long before their cancelling sums come near it), so this
+    # combination of them with entries of size at most 1 is finite.
     return eye + s[..., None, None] * k1 + c[..., None, None] * k2
 
 
@@ -328,6 +464,9 @@ def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
         If ``phi`` is not real numeric data or ``terms`` is not an integer.
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
+    SeriesOverflowError
+        If a term $(i\phi)^k/k!$ or the partial sum overflows the dtype (see
+        :func:`sin_series`). A subclass of :class:`OverflowError` and :class:`ValueError`.
 
     Notes
     -----
@@ -374,6 +513,8 @@ def euler_partial_sums(phi: ArrayLike, terms: int) -> _ComplexArray:
         If ``phi`` is not real numeric data or ``terms`` is not an integer.
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
+    SeriesOverflowError
+        If a term or a partial sum overflows the dtype, as in :func:`euler_series`.
 
     Notes
     -----
@@ -399,10 +540,12 @@ def _euler_sums(x: _FloatArray, n_terms: int, *, keep_all: bool) -> _ComplexArra
     iphi = (1j * x).astype(ctype)
     term = np.ones(x.shape, dtype=ctype)
     total = np.zeros(x.shape, dtype=ctype)
-    for k in range(n_terms):
-        if k > 0:
-            term = term * iphi / x.dtype.type(k)
-        total = total + term
-        if out is not None:
-            out[..., k + 1] = total
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(n_terms):
+            if k > 0:
+                term = term * iphi / x.dtype.type(k)
+            total = total + term
+            _check_scalar_sum(total, term, k, x, name="phi", angle="phi", what="(i phi)^k/k!")
+            if out is not None:
+                out[..., k + 1] = total
     return np.asarray(total) if out is None else out
