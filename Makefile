@@ -12,6 +12,8 @@ UV := $(shell command -v uv 2>/dev/null || echo $(TOOLS)/bin/uv)
 RUN := $(UV) run --locked --no-sync
 export NO_MKDOCS_2_WARNING := 1
 export UV_LINK_MODE := copy
+# Compile bytecode at install: every later python process (tests, mkdocs) starts faster.
+export UV_COMPILE_BYTECODE := 1
 
 .PHONY: help env serve build test pdf bench browser rehearse clean
 

@@ -18,9 +18,9 @@ from matplotlib.figure import Figure
 from scripts.figures import style
 from scripts.figures.registry import Table, register
 
-#: The grid: angles from 0.25 to 40 radians in steps of 0.25, 1 to 130 terms.
+#: The grid: angles from 0.25 to 40 radians in steps of 0.25, 1 to 150 terms.
 ANGLES = np.linspace(0.0, 40.0, 161)[1:]
-TERMS = np.arange(1, 131)
+TERMS = np.arange(1, 151)  # phi = 40 needs 138 terms for float64 accuracy
 #: The colour scale (log10 of the error) is clipped to this range.
 LOW, HIGH = -20.0, 15.0
 #: Tolerances whose terms_needed staircases are drawn (the first is float64's epsilon).

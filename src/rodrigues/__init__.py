@@ -11,6 +11,8 @@ from rodrigues.cross import axis_angle, hat, power_coefficients, vee
 from rodrigues.error import lagrange_bound, rounding_error_model, terms_needed, truncation_error
 from rodrigues.inverse import log, project_to_rotation
 from rodrigues.series import (
+    SeriesOverflowError,
+    euler_partial_sums,
     euler_series,
     expm_series,
     one_minus_cos_series,
@@ -19,8 +21,10 @@ from rodrigues.series import (
 )
 
 __all__ = [
+    "SeriesOverflowError",
     "__version__",
     "axis_angle",
+    "euler_partial_sums",
     "euler_series",
     "exp",
     "expm_series",
