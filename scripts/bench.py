@@ -13,7 +13,11 @@ Prints one table, measured in one run on this machine:
 * the largest error per angle regime, in units of float64 eps, for ours and scipy, against a
   60-digit mpmath reference (rodrigues.reference): exp entrywise, relative to max(1, |omega|);
   log componentwise, relative to |omega| (the reference inverts the float64 matrix given to
-  both, via the nearest rotation); and the exp(log R) round trip, entrywise.
+  both, via the nearest rotation); and the exp(log R) round trip, entrywise, with beside it
+  the same round trip through the correctly rounded log and exp (``rodrigues.reference``
+  rounded to float64), which is what the best float64 functions give on the same samples:
+  near pi the components of omega lie in [2, 4), where float64's spacing is 2 eps, so even
+  that round trip is not exact.
 
 Run: ``uv run python scripts/bench.py`` (add ``--quick`` for fewer samples and repeats).
 """
@@ -219,6 +223,8 @@ def main() -> None:
             / EPS
         )
         add(f"exp(log R) - R, {name} (eps)", ours, theirs, "", "{:.3f}")
+        floor = float(np.abs(exp_reference(log_reference(rr)) - rr).max() / EPS)
+        add(f"  same, correctly rounded log and exp, {name} (eps)", floor, math.nan, "", "{:.3f}")
 
     import scipy
 

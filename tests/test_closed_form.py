@@ -63,6 +63,8 @@ def test_exp_accuracy_against_mpmath(name: str) -> None:
     # The target: 1.5 eps in every regime (beyond pi relative to |omega|).
     assert batched.max() <= 1.5, (name, batched.max())
     assert single.max() <= 1.5, (name, single.max())
+    # The single-vector fast path repeats the batched kernel's operations: the same bits.
+    assert np.array_equal(np.array([exp(v) for v in w]), exp(w)), name
 
 
 def test_exp_exactly_zero_is_identity() -> None:
@@ -102,8 +104,8 @@ def test_exp_batched_matches_single_and_scipy(w: np.ndarray) -> None:
     assert r.shape == (*w.shape, 3)
     flat = w.reshape(-1, 3)
     singles = np.array([exp(v) for v in flat]).reshape(r.shape)
+    assert np.array_equal(r, singles)
     scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None, None]
-    assert (np.abs(r - singles) <= 4 * EPS * scale).all()
     theirs = Rotation.from_rotvec(flat).as_matrix().reshape(r.shape)
     assert (np.abs(r - theirs) <= 8 * EPS * scale).all()
 
@@ -124,9 +126,50 @@ def test_exp_large_and_huge_norms_stay_rotations() -> None:
             gram = np.swapaxes(r, -1, -2) @ r
             assert np.allclose(gram, np.eye(3), rtol=0, atol=8 * EPS)
             assert np.allclose(np.linalg.det(r), 1.0, rtol=0, atol=8 * EPS)
-        if scale <= 1e6:
-            # the batched and single paths round phi differently (by up to an ulp of phi)
-            assert np.allclose(exp(w), [exp(v) for v in w], rtol=0, atol=8 * EPS * scale)
+        # the single path is the batched one (or, for norms above 2^511, defers to it)
+        assert np.array_equal(exp(w), [exp(v) for v in w])
+
+
+def test_exp_batch_spanning_blocks_with_tiny_and_huge_rows() -> None:
+    # Rows the main kernel cannot take (tiny angles, subnormals, zero, huge norms) are redone
+    # by the masked kernel inside a batch of several blocks; each row is checked on its own.
+    rng = np.random.default_rng(11)
+    w = rng.normal(size=(20000, 3))
+    special = {
+        3: [0.0, 0.0, 0.0],
+        7000: [5e-324, -5e-324, 0.0],
+        7001: [1e-300, 2e-300, -1e-300],
+        12345: [1e-160, 0.0, 3e-160],
+        19999: [1e200, -2e200, 5e199],
+    }
+    for i, v in special.items():
+        w[i] = v
+    r = exp(w)
+    assert np.array_equal(r, [exp(v) for v in w])
+    for i in (3, 7000, 7001, 12345):
+        # correctly rounded, to one unit of the smallest subnormal (5e-324)
+        assert np.abs(r[i] - exp_reference(w[i])).max() <= 5e-324, i
+        assert np.array_equal(np.diag(r[i]), [1.0, 1.0, 1.0])
+    gram = r[19999].T @ r[19999]
+    assert np.allclose(gram, np.eye(3), rtol=0, atol=8 * EPS)
+    exact = exp_reference(w[:50], as_mpmath=True)
+    diff = np.abs(exact - r[:50].astype(object)).astype(float)
+    assert diff.max() <= 1.5 * EPS * max(1.0, float(np.linalg.norm(w[:50], axis=-1).max()))
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_exp_non_finite_deep_in_a_batch_is_refused(bad: float, dtype: type) -> None:
+    # The batched kernel detects non-finite input itself (its norm is NaN or infinite).
+    w = np.ones((15000, 3), dtype=dtype)
+    w[13001, 2] = bad
+    text = "nan" if np.isnan(bad) else "-?inf"
+    with pytest.raises(
+        ValueError, match=rf"omega must be finite; got {text} at index \(13001, 2\)"
+    ):
+        exp(w)
+    with pytest.raises(ValueError, match=r"omega must be finite"):
+        exp(w[13001])
 
 
 def test_exp_norm_overflow_is_refused() -> None:
@@ -195,8 +238,12 @@ def test_rotate_equals_matrix_times_vector(w: np.ndarray, v: np.ndarray) -> None
     expected = exp(w) @ v
     scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None]
     assert (np.abs(got - expected) <= 8 * EPS * scale * (np.abs(v).max() + 1e-300)).all()
-    # lengths are preserved
-    assert np.allclose(np.linalg.norm(got, axis=-1), np.linalg.norm(v), rtol=8 * EPS * 20, atol=0)
+    # lengths are preserved (compared after scaling by max |v|: np.linalg.norm squares the
+    # components, which underflow for |v| below about 1e-154)
+    k = 1.0 / max(float(np.abs(v).max()), 1e-300)
+    assert np.allclose(
+        np.linalg.norm(got * k, axis=-1), np.linalg.norm(v * k), rtol=8 * EPS * 20, atol=0
+    )
 
 
 def test_rotate_broadcasts_both_ways() -> None:

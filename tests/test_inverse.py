@@ -41,17 +41,20 @@ def regimes() -> dict[str, np.ndarray]:
     }
 
 
-# The issue's target is 1.0 eps everywhere. Measured worst cases (scripts/bench.py, 300
-# samples per regime, several seeds): about 1.0 at small angles, up to about 1.5 at moderate
-# angles (around the switch to the symmetric part at 2 pi / 3), below 1 near pi; these are
-# the bounds kept here, with a little room at small angles.
+# The issue's target is 1.0 eps everywhere. log evaluates in numpy's longdouble: with the x87
+# 80-bit format (64-bit significand, x86-64 Linux, where this project's CI runs) the measured
+# worst cases (scripts/bench.py, 300 samples per regime) are about 0.42 at small angles,
+# 0.36 at moderate ones, 0.31 near pi and 0.34 at the float nearest pi (0.37, 0.37, 0.17 and
+# 0.34 on the 60 samples here); the bounds keep a little room. Where longdouble is only
+# float64 the same formulas give about 1.0 at small angles and up to 1.5 at moderate ones.
+EXTENDED = np.finfo(np.longdouble).nmant >= 63
 LOG_BOUND_EPS = {
     "zero": 0.0,
-    "tiny": 1.0,
-    "small": 1.1,
-    "moderate": 1.6,
-    "near-pi": 1.0,
-    "pi": 1.0,
+    "tiny": 1.0 if not EXTENDED else 0.5,
+    "small": 1.1 if not EXTENDED else 0.5,
+    "moderate": 1.6 if not EXTENDED else 0.5,
+    "near-pi": 1.0 if not EXTENDED else 0.5,
+    "pi": 1.0 if not EXTENDED else 0.5,
 }
 
 
@@ -70,16 +73,21 @@ def test_log_accuracy_against_mpmath(name: str) -> None:
     single = log_error_eps(np.array([log(m) for m in r]), r)
     assert batched.max() <= LOG_BOUND_EPS[name], (name, batched.max())
     assert single.max() <= LOG_BOUND_EPS[name], (name, single.max())
+    # the single-matrix path repeats the batched operations in longdouble scalars
+    assert np.array_equal(np.array([log(m) for m in r]).reshape(-1, 3), log(r)), name
 
 
 @pytest.mark.parametrize("name", list(regimes()))
 def test_exp_of_log_round_trip(name: str) -> None:
     r = exp(regimes()[name])
     back = exp(log(r))
-    # The issue's target is 2 eps; R's own rounding (about 1 eps from the exact rotation),
-    # exp's (about 1 eps) and log's (about 1 eps relative to |omega| <= pi, so up to pi eps
-    # in R near pi) add up to about 4 eps, which is what is kept here (see the report).
-    assert np.abs(back - r).max() <= 4 * EPS
+    # The issue's target is 2 eps; measured (scripts/bench.py, 300 samples per regime) 2.0 at
+    # moderate angles, 2.25 near pi and 3.0 at the float nearest pi (2.25 on these 60). Near
+    # pi the components of omega lie in [2, 4), where float64's spacing is 2 eps, so an
+    # error of one unit in the last place of log's result (log is within about 0.55 of one
+    # there) moves R by up to about 2 eps before exp's own rounding and R's: even the
+    # correctly rounded log and exp give 1.5 eps on the same samples. Kept: 3 eps.
+    assert np.abs(back - r).max() <= 3 * EPS
 
 
 @given(vectors)

@@ -7,20 +7,20 @@ $\boldsymbol\omega = \phi\,\mathbf n$ of any leading batch shape.
 How it is evaluated
 -------------------
 Nothing subtracts nearly equal numbers: $1 - \cos\phi$, which cancels at small angles, is
-never formed. Batches use Rodrigues' own parameters, the Gibbs vector
+never formed. :func:`exp` uses Rodrigues' own parameters, the Gibbs vector
 $\mathbf c = \tan(\phi/2)\,\mathbf n$: from $\sin\phi = 2t/(1+t^2)$ and
 $1 - \cos\phi = 2t^2/(1+t^2)$ with $t = \tan(\phi/2)$, \eqref{eq:rodrigues} becomes
 $R = I + \frac{2}{1 + \mathbf c\cdot\mathbf c}([\mathbf c]_\times + [\mathbf c]_\times^2)$:
-one tangent per vector (vectorized in numpy, where sine and cosine are not). A single
-vector and :func:`rotate` use the half angle, $\mathbf q = \sin(\phi/2)\,\mathbf n$ and
+one tangent per vector (numpy's tangent is vectorized and several times faster than its sine
+and cosine). :func:`rotate` uses the half angle, $\mathbf q = \sin(\phi/2)\,\mathbf n$ and
 $q_0 = \cos(\phi/2)$, with $\sin\phi = 2q_0\sin(\phi/2)$ and $1 - \cos\phi = 2\sin^2(\phi/2)$,
-\eqref{eq:half-angle}: $R = I + 2q_0[\mathbf q]_\times + 2[\mathbf q]_\times^2$. In both,
-$\tan(\phi/2)/\phi$ and $\sin(\phi/2)/\phi$ equal $1/2$ to rounding below $\phi = 2^{-27}$
-(their relative corrections, $\phi^2/12$ and $\phi^2/24$, are under $2^{-57}$), so tiny angles
-never divide by $\phi$ or square it: no underflow, down to the smallest subnormal. This is how
-\eqref{eq:stable-coefficients} is carried out here. The entries built from $\mathbf c$ and
-$\mathbf q$ stay of order 1, so nothing overflows either, up to the largest
-$\|\boldsymbol\omega\|$ that ``float64`` holds.
+\eqref{eq:half-angle}: $R = I + 2q_0[\mathbf q]_\times + 2[\mathbf q]_\times^2$, applied to
+the vectors. In both, $\tan(\phi/2)/\phi$ and $\sin(\phi/2)/\phi$ equal $1/2$ to rounding
+below $\phi = 2^{-27}$ (their relative corrections, $\phi^2/12$ and $\phi^2/24$, are under
+$2^{-57}$), so tiny angles never divide by $\phi$ or square it: no underflow, down to the
+smallest subnormal. This is how \eqref{eq:stable-coefficients} is carried out here. The
+entries built from $\mathbf c$ and $\mathbf q$ stay of order 1, so nothing overflows either,
+up to the largest $\|\boldsymbol\omega\|$ that ``float64`` holds.
 
 Dtypes
 ------
@@ -51,10 +51,13 @@ _TINY = 2.0**-27
 # Above this norm the squares of omega's components may overflow (2^511 squared is 2^1022):
 # such rows get their norm from the exactly scaled computation of `axis_angle`.
 _HUGE = 2.0**511
+_HUGE_SQUARED = 2.0**1022
 
-# Vectors per block of the batched kernel: its 16 scratch rows (8 bytes each, about 0.5 MB)
-# stay in the L2 cache, and the ~55 ufunc calls per block cost little against its arithmetic.
-_BLOCK = 4096
+# Vectors per block of the batched kernel: its 17 scratch rows (8 bytes each, about 0.84 MB)
+# and its 0.44 MB of output stay in the 2 MB L2 cache, and its 34 ufunc calls (about 1 us of
+# overhead each) cost little against its arithmetic (measured: 2048 is slower, 4096 to 8192
+# about equal, 16384 slower again).
+_BLOCK = 6144
 
 
 def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
@@ -89,9 +92,8 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     \mathbf c) = \cos^2(\phi/2)$. On the diagonal, $R_{ii} = 1 - 2eX_i = 2eY_i - 1$ with
     $X_i = c_j^2 + c_k^2$ and $Y_i = 1 + c_i^2$, taking whichever of $X_i$, $Y_i$ is the
     smaller, so that the rounding error of the subtracted term is at most half that of a plain
-    $1 - 2eX_i$ near $\pi$ or of a plain $2eY_i - 1$ near 0 (the single-vector path does the
-    same with $\mathbf q$, $q_0$). This is the same matrix as \eqref{eq:rodrigues-omega},
-    $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
+    $1 - 2eX_i$ near $\pi$ or of a plain $2eY_i - 1$ near 0. This is the same matrix as
+    \eqref{eq:rodrigues-omega}, $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
     \frac{1 - \cos\phi}{\phi^2}[\boldsymbol\omega]_\times^2$.
 
     Accuracy, measured against a 60-digit reference by ``scripts/bench.py`` and asserted by
@@ -101,10 +103,14 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     near $\pi$; beyond $\pi$ the error grows like $\varepsilon\,\phi$, since the rounding of
     $\phi$ itself (relative error $\varepsilon$) moves the angle by $\varepsilon\phi$ radians.
 
-    A single vector (shape ``(3,)``, ``float64``) takes a fast path in Python scalars
-    (``math.hypot``, ``math.sin``, ``math.cos``) of a few microseconds; batches are evaluated
-    in blocks of 4096 vectors with preallocated buffers, so that the temporary memory does
-    not grow with the batch (it is at most about 1.7 times the output for small batches).
+    A single vector (shape ``(3,)``, ``float64``) takes a fast path in Python floats of a few
+    microseconds, with the same operations in the same order as the batched kernel and
+    numpy's own tangent, so that ``exp(w)`` and ``exp(w[None])[0]`` are the same bits (the
+    tests check this in every regime). Batches are evaluated in blocks of 6144 vectors with
+    preallocated buffers, so that the temporary memory does not grow with the batch (it is
+    at most about 1.9 times the output for small batches), and a batch of $10^6$ vectors
+    takes about 0.95 times the time of SciPy's ``Rotation.from_rotvec(w).as_matrix()``
+    (``scripts/bench.py``).
 
     References
     ----------
@@ -130,7 +136,9 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
         single = _exp_single(*omega.tolist())
         if single is not None:
             return single
-    w = as_real_array(omega, "omega", trailing=(3,))
+    # Finiteness is checked by the kernel (a NaN or infinity makes a norm NaN or infinite),
+    # which spares a pass over the input: bad input is refused below, before returning.
+    w = as_real_array(omega, "omega", trailing=(3,), finite=False)
     if w.shape == (3,) and w.dtype == np.float64:
         single = _exp_single(*w.tolist())
         if single is not None:
@@ -139,40 +147,96 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     flat = w.reshape(-1, 3)
     n = flat.shape[0]
     out = np.empty((n, 3, 3), dtype=w.dtype)
-    out9 = out.reshape(n, 9)
     size = min(n, _BLOCK)
-    scratch = np.empty((16, size))
-    mask = np.empty(size, dtype=bool)
-    # The kernel writes each entry R_ij straight into out (a strided row of out9.T): for
-    # float32 output each ufunc rounds its float64 result once, on the way out.
-    rows = out9.T
-    huge = False
+    scratch = np.empty((17, size))
+    # The kernel writes each entry R_ij straight into out (row 3i + j of rows, a strided view):
+    # for float32 output each ufunc rounds its float64 result once, on the way out.
+    rows = out.reshape(n, 9).T
+    suspect = False
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         for start in range(0, n, _BLOCK):
             stop = min(start + _BLOCK, n)
-            m = stop - start
             # A no-op for float64 (no copy); float32 blocks are widened one at a time.
-            wb = flat[start:stop].astype(np.float64, copy=False)
-            buf = scratch[:, :m]
-            phi = buf[0]
-            _norm_fast(wb, phi, buf[1])
-            # The squares overflow only for |omega| > 1.3e154: such rows are redone below.
-            huge |= bool(phi.max() > _HUGE)
-            _exp_block(wb, phi, rows[:, start:stop], buf[1:], mask[:m])
-        if huge:
+            wt = flat[start:stop].astype(np.float64, copy=False).T
+            buf = scratch[:, : stop - start]
+            phi = buf[16]
+            _norm_fast(wt, phi, buf[:3])
+            # The squares overflow only for |omega| > 1.3e154, and a NaN or an infinity gives
+            # a NaN or infinite norm (where the comparison is False): all are handled below.
+            suspect |= not bool(phi.max() <= _HUGE)
+            tiny = None if phi.min() >= _TINY else np.flatnonzero(phi < _TINY)
+            _exp_block_main(wt, phi, rows[:, start:stop], buf[:16])
+            if tiny is not None and tiny.size:
+                # Tiny angles (rare): the masked kernel, exact down to the subnormals.
+                _exp_rows(flat[start + tiny].astype(np.float64), phi[tiny], out, start + tiny)
+        if suspect:
+            as_real_array(w, "omega")  # raises for a NaN or an infinity, naming where
             _exp_fix_huge(flat, out)
     return out.reshape((*shape, 3, 3))
 
 
-def _norm_fast(w: NDArray[np.float64], phi: NDArray[np.float64], tmp: NDArray[np.float64]) -> None:
-    """phi = sqrt(x^2 + y^2 + z^2) of an (m, 3) block, in place (may underflow or overflow)."""
-    x, y, z = w[:, 0], w[:, 1], w[:, 2]
-    np.multiply(x, x, out=phi)
-    np.multiply(y, y, out=tmp)
-    np.add(phi, tmp, out=phi)
-    np.multiply(z, z, out=tmp)
-    np.add(phi, tmp, out=phi)
+def _norm_fast(wt: NDArray[np.float64], phi: NDArray[np.float64], sq: NDArray[np.float64]) -> None:
+    """phi = sqrt(x^2 + y^2 + z^2) of a (3, m) block, in place (may underflow or overflow)."""
+    np.multiply(wt, wt, out=sq)
+    np.add(sq[0], sq[1], out=phi)
+    np.add(phi, sq[2], out=phi)
     np.sqrt(phi, out=phi)
+
+
+def _exp_block_main(
+    wt: NDArray[np.float64],
+    phi: NDArray[np.float64],
+    out: NDArray[np.floating[Any]],
+    buf: NDArray[np.float64],
+) -> None:
+    r"""Rodrigues' formula for a (3, m) block of float64 vectors with norms phi, into out.
+
+    ``out`` is (9, m): row 3i + j receives the entries R_ij. ``buf`` is (16, m) scratch.
+
+    The same arithmetic as :func:`_exp_block`, to the last bit, in 28 ufunc calls per block
+    instead of 51 and without its mask, several of them on (3, m) slices of the scratch (the
+    three components at once). It is exact only for $\phi \ge$ ``_TINY`` (there
+    $\mathbf c = \tan(\phi/2)\,\mathbf n$ is far from the subnormals, so halving and doubling
+    it are exact) and for $\phi \le$ ``_HUGE``; the caller redoes the other rows with
+    :func:`_exp_block` (tiny angles) or :func:`_exp_fix_huge`.
+    """
+    c, s = buf[0:3], buf[3:6]
+    xs, ys, d = buf[6:9], buf[9:12], buf[12:15]
+    h, g, e2 = buf[6], buf[7], buf[15]
+    np.multiply(phi, 0.5, out=h)
+    np.tan(h, out=g)
+    # c = g omega with g = tan(phi/2)/phi: the same value as (2 tan(h)/phi) omega / 2.
+    np.divide(g, phi, out=g)
+    np.multiply(g, wt, out=c)
+    np.multiply(c, c, out=s)
+    # X_i = c_j^2 + c_k^2 and Y_i = 1 + c_i^2 (see _exp_block).
+    np.add(s[1], s[2], out=xs[0])
+    np.add(s[0], s[2], out=xs[1])
+    np.add(s[0], s[1], out=xs[2])
+    np.add(s, 1.0, out=ys)
+    # 2e = 2/(1 + c.c), with c.c = (c_x^2 + c_y^2) + c_z^2 summed as in _exp_block.
+    cc = d[0]
+    np.add(xs[2], s[2], out=cc)
+    np.add(cc, 1.0, out=cc)
+    np.divide(2.0, cc, out=e2)
+    np.subtract(ys, xs, out=d)
+    np.minimum(xs, ys, out=ys)
+    np.multiply(ys, e2, out=ys)
+    np.subtract(1.0, ys, out=ys)
+    np.copysign(ys[0], d[0], out=out[0])
+    np.copysign(ys[1], d[1], out=out[4])
+    np.copysign(ys[2], d[2], out=out[8])
+    # Off the diagonal: l = 2e c (= e u of _exp_block), p_ij = l_i c_j; R_ij = p_ij -/+ l_k.
+    lin, p = s, xs
+    np.multiply(c, e2, out=lin)
+    np.multiply(lin[0:2], c[1:3], out=p[0:2])
+    np.multiply(lin[0], c[2], out=p[2])
+    np.subtract(p[0], lin[2], out=out[1])
+    np.add(p[0], lin[2], out=out[3])
+    np.subtract(p[1], lin[0], out=out[5])
+    np.add(p[1], lin[0], out=out[7])
+    np.add(p[2], lin[1], out=out[2])
+    np.subtract(p[2], lin[1], out=out[6])
 
 
 def _exp_block(
@@ -249,6 +313,19 @@ def _exp_block(
     np.add(p, ex, out=out[7])
 
 
+def _exp_rows(
+    w: NDArray[np.float64],
+    phi: NDArray[np.float64],
+    out: NDArray[np.floating[Any]],
+    rows: NDArray[np.intp],
+) -> None:
+    """out[rows] = exp of the (k, 3) float64 vectors w with norms phi, by the masked kernel."""
+    k = len(rows)
+    res = np.empty((9, k))
+    _exp_block(np.ascontiguousarray(w), phi, res, np.empty((15, k)), np.empty(k, dtype=bool))
+    out[rows] = res.T.reshape(-1, 3, 3)
+
+
 def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]]) -> None:
     """Redo the rows whose squared norm may have overflowed, with an exactly scaled norm."""
     w = flat.astype(np.float64, copy=False)
@@ -262,41 +339,46 @@ def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]
             "its rotation angle is not representable"
         )
         raise ValueError(msg)
-    res = np.empty((9, len(rows)))
-    _exp_block(wr, phi, res, np.empty((15, len(rows))), np.empty(len(rows), dtype=bool))
-    out[rows] = res.T.reshape(-1, 3, 3)
+    _exp_rows(wr, phi, out, rows)
 
 
 def _exp_single(x: float, y: float, z: float) -> NDArray[np.float64] | None:
-    """Rodrigues' formula for one float64 vector in Python floats; None if not finite."""
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+    """Rodrigues' formula for one float64 vector in Python floats; None for the batch path.
+
+    The operations of :func:`_exp_block`, in the same order, with numpy's own tangent (not
+    ``math.tan``, which differs from it in the last bit for about 0.5% of arguments): so the
+    result is the batched one to the last bit, for every vector this path takes (all but the
+    huge and the non-finite ones, which return None and go through the batched path).
+    """
+    ss = (x * x + y * y) + z * z
+    # Also False for NaN and infinities, and where the squares overflow (as in exp's loop).
+    if not ss <= _HUGE_SQUARED:
         return None
-    # hypot scales internally: no overflow or underflow, and it is accurate to < 1 ulp.
-    phi = math.hypot(x, y, z)
-    if not math.isfinite(phi):
-        return None
-    h = 0.5 * phi
-    c = math.cos(h)
-    # 2 sin(h)/phi -> 1 at phi -> 0; below _TINY it is 1 to rounding (and 0/0 at 0).
-    g = 1.0 if phi < _TINY else 2.0 * math.sin(h) / phi
-    # u = 2q (exactly omega at tiny angles), q = sin(h) n, as in _exp_block.
-    ux, uy, uz = g * x, g * y, g * z
-    qx, qy, qz = 0.5 * ux, 0.5 * uy, 0.5 * uz
-    sx, sy, sz, cc = ux * qx, uy * qy, uz * qz, 2.0 * c * c
-    d0 = _diag(sy + sz, cc + sx)
-    d1 = _diag(sx + sz, cc + sy)
-    d2 = _diag(sx + sy, cc + sz)
-    cx, cy, cz = c * ux, c * uy, c * uz
-    pxy, pxz, pyz = ux * qy, ux * qz, uy * qz
+    phi = math.sqrt(ss)
+    h = phi * 0.5
+    # k = 2 tan(phi/2)/phi, 1 to rounding below _TINY (and 0/0 at 0), as in _exp_block.
+    k = 1.0 if phi < _TINY else float(np.tan(h)) / h
+    ux, uy, uz = k * x, k * y, k * z
+    cx, cy, cz = ux * 0.5, uy * 0.5, uz * 0.5
+    sx, sy, sz = cx * cx, cy * cy, cz * cz
+    e = 1.0 / (((sx + sy) + sz) + 1.0)
+    e2 = e + e
+    ex, ey, ez = e * ux, e * uy, e * uz
+    pxy, pxz, pyz = ex * cy, ex * cz, ey * cz
+    d0 = _diag(sy + sz, sx + 1.0, e2)
+    d1 = _diag(sx + sz, sy + 1.0, e2)
+    d2 = _diag(sx + sy, sz + 1.0, e2)
     # A flat list and a reshape build the array about twice as fast as nested lists.
     return np.array(
-        [d0, pxy - cz, pxz + cy, pxy + cz, d1, pyz - cx, pxz - cy, pyz + cx, d2]
+        [d0, pxy - ez, pxz + ey, pxy + ez, d1, pyz - ex, pxz - ey, pyz + ex, d2]
     ).reshape(3, 3)
 
 
-def _diag(xs: float, ys: float) -> float:
-    """1 - xs = ys - 1 (xs + ys = 2), from the smaller of the two (half the rounding)."""
-    return 1.0 - xs if xs <= ys else ys - 1.0
+def _diag(xs: float, ys: float, e2: float) -> float:
+    """R_ii = 1 - e2 xs = e2 ys - 1 (xs + ys = 2/e2), from the smaller of xs, ys (see exp)."""
+    if xs <= ys:
+        return math.copysign(1.0 - xs * e2, ys - xs)
+    return math.copysign(1.0 - ys * e2, ys - xs)
 
 
 def rotate(omega: ArrayLike, v: ArrayLike) -> NDArray[np.floating[Any]]:

@@ -7,10 +7,12 @@ assembled from rounded or measured entries), to be passed to :func:`log` or used
 
 Dtypes
 ------
-``float64`` in, ``float64`` out. ``float32`` input is evaluated in ``float64`` and rounded once
-to ``float32`` on return, with the default orthogonality tolerance of :func:`log` taken from
-``float32``'s epsilon; integer input is promoted to ``float64``. Everything else is refused
-(see :mod:`rodrigues._validation`).
+``float64`` in, ``float64`` out. The orthogonality check is done in ``float64`` and the
+logarithm itself in numpy's ``longdouble`` (80-bit extended precision on x86-64 Linux; the
+same as ``float64`` on platforms without it), rounded once into the result. ``float32`` input
+is evaluated the same way and rounded once to ``float32`` on return, with the default
+orthogonality tolerance of :func:`log` taken from ``float32``'s epsilon; integer input is
+promoted to ``float64``. Everything else is refused (see :mod:`rodrigues._validation`).
 """
 
 from __future__ import annotations
@@ -45,8 +47,18 @@ _ASIN_S = 0.5
 # eps/sin(phi) against eps/(1 - cos(phi)) for the symmetric part).
 _NEAR_PI_COS = -0.5
 
-# Matrices per block of the batched kernel (the scratch rows stay in the L2 cache).
-_BLOCK = 8192
+# The logarithm proper is evaluated in numpy's long double, which is the x87 80-bit format
+# (64-bit significand) on x86-64 Linux: its rounding errors, 2^-11 of float64's, leave only
+# the final rounding to float64 and the rounding of R itself (measured by scripts/bench.py:
+# at most about 0.45 eps relative to |omega|, against 1.1 to 1.5 eps in float64). Where long
+# double is float64 itself (MSVC, Apple arm64) the same code runs in float64; on aarch64 Linux
+# it is IEEE quadruple precision, done in software: more accurate again, and much slower.
+_WIDE = np.longdouble
+
+# Matrices per block of the batched kernel: the float64 scratch rows and the long double copy
+# of the block (144 bytes a matrix) stay in the L2 cache, and the temporary memory stays
+# below the size of the output for batches of 4096 and more (measured: 8192 is no faster).
+_BLOCK = 4096
 
 
 def _default_atol(dtype: np.dtype[Any]) -> float:
@@ -106,6 +118,15 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     The trace itself is summed as $2 + \sum_i (R_{ii} - 1)$, exact differences for
     $R_{ii} \ge 1/2$.
 
+    All of this is evaluated in ``numpy.longdouble`` (64-bit significand on x86-64 Linux), and
+    each component of $\boldsymbol\omega$ is rounded to ``float64`` once: the skew part,
+    the trace, the norm, $\operatorname{atan2}$ (whose ``float64`` version alone is off by up
+    to about 1.4 units in the last place) and the products then add errors about $2^{-11}$
+    of a ``float64`` rounding, and what is left is the final rounding and the rounding of
+    $R$ itself. In ``float64`` the same formulas were measured at up to 1.1 machine epsilons
+    (1.5 for a single matrix, with ``math`` functions); where ``longdouble`` is ``float64``
+    (Windows, macOS on arm64) about that is what one gets.
+
     For $\cos\phi < -1/2$, where $\mathbf a$ is small and dominated by rounding near $\pi$, the
     axis comes from the symmetric part, \eqref{eq:log-near-pi}:
     $\frac{R + R^T}{2} - \cos\phi\, I = (1 - \cos\phi)\,\mathbf n\mathbf n^T$; its column
@@ -121,11 +142,14 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     nearest to the given ``float64`` matrix (:func:`rodrigues.reference.log_reference`), as
     the largest componentwise error relative to $\|\boldsymbol\omega\|$ over a few hundred
     samples per regime: 0 at $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is
-    exactly half the skew part), about 1 machine epsilon at small and moderate angles, and
-    below 1 within $10^{-12}$ of $\pi$ and at the float nearest $\pi$.
+    exactly half the skew part), and at most about 0.45 machine epsilon at small and moderate
+    angles, within $10^{-12}$ of $\pi$ and at the float nearest $\pi$ (with 80-bit
+    ``longdouble``).
 
-    A single ``float64`` matrix takes a fast path in Python scalars; batches are evaluated in
-    blocks with preallocated buffers.
+    A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (about 15
+    microseconds, the same result as the batched path); batches are evaluated in blocks
+    with preallocated buffers, at about half the time of SciPy's
+    ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices (``scripts/bench.py``).
 
     Examples
     --------
@@ -153,15 +177,19 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     out = np.empty((n, 3), dtype=r.dtype)
     size = min(n, _BLOCK)
     scratch = np.empty((12, size))
+    wide = np.empty((size, 3, 3), dtype=_WIDE)
+    wide_scratch = np.empty((7, size), dtype=_WIDE)
     with np.errstate(invalid="ignore", divide="ignore"):
         for start in range(0, n, _BLOCK):
             stop = min(start + _BLOCK, n)
+            m = stop - start
             # A no-op for float64 (no copy); float32 blocks are widened one at a time.
             rb = flat[start:stop].astype(np.float64, copy=False)
-            buf = scratch[:, : stop - start]
-            _check_rotation_block(rb, buf, tol, start, shape)
-            res = _log_block(rb, buf)
-            out[start:stop] = res
+            _check_rotation_block(rb, scratch[:, :m], tol, start, shape)
+            # The logarithm itself in extended precision (see _WIDE), rounded once into out.
+            rw = wide[:m]
+            rw[...] = rb
+            _log_block(rw, wide_scratch[:, :m], out[start:stop])
     return out.reshape((*shape, 3))
 
 
@@ -233,10 +261,14 @@ def _check_rotation_block(
         raise ValueError(msg)
 
 
-def _log_block(r: NDArray[np.float64], buf: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The principal rotation vectors of an (m, 3, 3) block of float64 rotations."""
-    m = r.shape[0]
-    out = np.empty((m, 3))
+def _log_block(
+    r: NDArray[np.floating[Any]], buf: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]]
+) -> None:
+    """out = the principal rotation vectors of an (m, 3, 3) block of rotations.
+
+    Evaluated in the dtype of ``r`` and ``buf`` (``_WIDE`` from :func:`log`), each component
+    rounded once, on the way into ``out``.
+    """
     a0, a1, a2, t, sn, phi, f = buf[:7]
     # a = vee(R - R^T) = 2 sin(phi) n.
     np.subtract(r[:, 2, 1], r[:, 1, 2], out=a0)
@@ -269,12 +301,11 @@ def _log_block(r: NDArray[np.float64], buf: NDArray[np.float64]) -> NDArray[np.f
     near = np.flatnonzero(t < 2.0 * _NEAR_PI_COS)
     if near.size:
         out[near] = _log_near_pi(r[near], phi[near], t[near])
-    return out
 
 
 def _small_angle_factor(
-    sn: NDArray[np.float64],
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    sn: NDArray[np.floating[Any]],
+) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
     """(phi/(2 sin phi), phi) from sn = 2 sin(phi) < 1 for phi < pi/6, without the trace."""
     s = 0.5 * sn
     x = s * s
@@ -289,8 +320,8 @@ def _small_angle_factor(
 
 
 def _log_near_pi(
-    r: NDArray[np.float64], phi: NDArray[np.float64], t: NDArray[np.float64]
-) -> NDArray[np.float64]:
+    r: NDArray[np.floating[Any]], phi: NDArray[np.floating[Any]], t: NDArray[np.floating[Any]]
+) -> NDArray[np.floating[Any]]:
     """Rotation vectors for cos(phi) < -1/2 from the symmetric part (eq:log-near-pi)."""
     cos = 0.5 * t
     # 1 - cos(phi) = (3 - tr R)/2 = (2 - t)/2: no cancellation, it is at least 3/2 here.
@@ -312,7 +343,9 @@ def _log_near_pi(
         [r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], axis=-1
     )
     dot = np.einsum("...i,...i->...", n, a)
-    e = np.einsum("...ki,...kj->...ij", r, r) - np.eye(3)
+    # E only sets the threshold below: float64 is enough (and r's entries are float64 values).
+    rd = r.astype(np.float64, copy=False)
+    e = np.einsum("...ki,...kj->...ij", rd, rd) - np.eye(3)
     bound = 8.0 * (np.abs(e).max(axis=(-2, -1)) + 4.0 * _EPS)
     sign = np.where(dot < 0, -1.0, 1.0)
     # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest rotation, so
@@ -320,7 +353,7 @@ def _log_near_pi(
     symmetric = ~a.any(axis=-1)
     for i in np.flatnonzero((np.abs(dot) <= bound) & ~symmetric):
         sign[i] = _nearest_skew_sign(r[i], n[i])
-    result: NDArray[np.float64] = n * (phi * sign)[:, None]
+    result: NDArray[np.floating[Any]] = n * (phi * sign)[:, None]
     return result
 
 
@@ -353,7 +386,11 @@ _ASIN_REVERSED = _ASIN_COEFFS[-2::-1]
 
 
 def _log_single(v: list[float]) -> NDArray[np.float64] | None:
-    """log of one float64 rotation in Python floats; None to fall back to the checked path."""
+    """log of one float64 rotation (checked in Python floats, computed in long double scalars).
+
+    The operations of _log_block in the same order, so the result is the batched one to the
+    last bit; None to fall back to the checked path (which raises the right error).
+    """
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = v
     # One test for NaN and infinities (a finite sum that overflows is no rotation either);
     # anything refused here goes through the checked path, which raises the right error.
@@ -377,41 +414,45 @@ def _log_single(v: list[float]) -> NDArray[np.float64] | None:
     )
     if not det > 0.5:
         return None
-    a0, a1, a2 = r21 - r12, r02 - r20, r10 - r01
+    # The logarithm in long double scalars, as _log_block does it in long double arrays.
+    wide = np.array(v, dtype=_WIDE)
+    q00, q01, q02, q10, q11, q12, q20, q21, q22 = wide
+    a0, a1, a2 = q21 - q12, q02 - q20, q10 - q01
     # 2 cos(phi), with the trace's rounding that of 1 - cos(phi) (see _log_block).
-    t = ((r00 - 1.0) + (r11 - 1.0) + (r22 - 1.0)) + 2.0
-    sn = math.hypot(a0, a1, a2)
+    t = ((q00 - 1.0) + (q11 - 1.0) + (q22 - 1.0)) + 2.0
+    # No underflow or overflow: long double's exponent range is far wider than float64's.
+    sn = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
     if t >= 2.0 * _NEAR_PI_COS:
         s = 0.5 * sn
         if s < _SERIES_S:
             x = s * s
-            f = _ASIN_COEFFS[-1]
+            f = _ASIN_COEFFS[-1] + 0.0 * x
             for coeff in _ASIN_REVERSED:
                 f = f * x + coeff
         elif s < _ASIN_S and t > 0.0:
-            f = math.asin(s) / sn
+            f = np.arcsin(s) / sn
         else:
-            f = math.atan2(sn, t) / sn
-        return np.array([f * a0, f * a1, f * a2])
-    phi = math.atan2(sn, t)
+            f = np.arctan2(sn, t) / sn
+        return np.array([f * a0, f * a1, f * a2], dtype=np.float64)
+    phi = np.arctan2(sn, t)
     # Near pi: the axis from the symmetric part, as in _log_near_pi.
     cos = 0.5 * t
     omc = 0.5 * (2.0 - t)
-    d = (r00 - cos, r11 - cos, r22 - cos)
+    d = (q00 - cos, q11 - cos, q22 - cos)
     k = 0 if d[0] >= d[1] and d[0] >= d[2] else (1 if d[1] >= d[2] else 2)
-    rows = (v[0:3], v[3:6], v[6:9])
+    rows = (wide[0:3], wide[3:6], wide[6:9])
     col = [0.5 * (rows[i][k] + rows[k][i]) for i in range(3)]
     col[k] = d[k]
-    scale = math.sqrt(d[k] * omc)
+    scale = np.sqrt(d[k] * omc)
     n = [c / scale for c in col]
     dot = n[0] * a0 + n[1] * a1 + n[2] * a2
     bound = 8.0 * (worst + 4.0 * _EPS)
     if abs(dot) <= bound and (a0 or a1 or a2):
-        sign = _nearest_skew_sign(np.array(v).reshape(3, 3), np.array(n))
+        sign = _nearest_skew_sign(np.array(v).reshape(3, 3), np.array(n, dtype=np.float64))
     else:
         sign = -1.0 if dot < 0 else 1.0
     f = phi * sign
-    return np.array([f * n[0], f * n[1], f * n[2]])
+    return np.array([f * n[0], f * n[1], f * n[2]], dtype=np.float64)
 
 
 def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
