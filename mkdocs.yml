@@ -127,6 +127,7 @@ hooks:
   - scripts/hooks/katex.py
   - scripts/hooks/figures.py
   - scripts/hooks/sitemap_root.py
+  - scripts/hooks/print_page.py
 
 extra_css:
   - stylesheets/extra.css

@@ -1,7 +1,7 @@
 """rodrigues: Rodrigues' rotation formula derived from the matrix exponential.
 
 The public names are re-exported here; each lives in the module of its chapter. The
-high-precision references (:mod:`rodrigues.reference`) need the optional mpmath and are
+high-precision references ([`rodrigues.reference`][rodrigues.reference]) need the optional mpmath and are
 imported from their module only.
 """
 

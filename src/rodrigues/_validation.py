@@ -1,6 +1,6 @@
 r"""Input validation shared by every public function.
 
-Every public function passes its array arguments through :func:`as_real_array` before it
+Every public function passes its array arguments through `as_real_array()` before it
 computes anything, so that bad input is refused in one place, with one style of message:
 the argument's name, what was expected, and what came.
 
@@ -8,16 +8,16 @@ Dtype policy
 ------------
 * ``float64`` is computed in ``float64``.
 * ``float32`` is accepted and returned as ``float32``. Functions whose subject is the
-  rounding itself (the series of :mod:`rodrigues.series`) compute in ``float32``; functions
-  whose subject is a value (:func:`rodrigues.exp`, :func:`rodrigues.rotate`,
-  :func:`rodrigues.log`, :func:`rodrigues.project_to_rotation`, :func:`rodrigues.axis_angle`)
+  rounding itself (the series of [`rodrigues.series`][rodrigues.series]) compute in ``float32``; functions
+  whose subject is a value ([`rodrigues.exp()`][rodrigues.closed_form.exp], [`rodrigues.rotate()`][rodrigues.closed_form.rotate],
+  [`rodrigues.log()`][rodrigues.inverse.log], [`rodrigues.project_to_rotation()`][rodrigues.inverse.project_to_rotation], [`rodrigues.axis_angle()`][rodrigues.cross.axis_angle])
   evaluate in ``float64`` and round once to ``float32``, so their ``float32`` results are
-  correct to about half a ``float32`` rounding error. :func:`rodrigues.hat` and
-  :func:`rodrigues.vee` only move entries and are exact in either. Each module's docstring
+  correct to about half a ``float32`` rounding error. [`rodrigues.hat()`][rodrigues.cross.hat] and
+  [`rodrigues.vee()`][rodrigues.cross.vee] only move entries and are exact in either. Each module's docstring
   says which it does.
 * Integer input is promoted to ``float64``.
 * Booleans, complex numbers, ``float16``, extended precision, strings and objects are refused
-  with a :class:`TypeError`.
+  with a `TypeError`.
 """
 
 from __future__ import annotations

@@ -1,18 +1,18 @@
 r"""Rodrigues' formula: the rotation $e^{[\boldsymbol\omega]_\times}$ in closed form.
 
-Two functions: :func:`exp` builds the rotation matrices, :func:`rotate` applies the rotations
+Two functions: [`exp()`][rodrigues.closed_form.exp] builds the rotation matrices, [`rotate()`][rodrigues.closed_form.rotate] applies the rotations
 to vectors without forming the matrices. Both take rotation vectors
 $\boldsymbol\omega = \phi\,\mathbf n$ of any leading batch shape.
 
 How it is evaluated
 -------------------
 Nothing subtracts nearly equal numbers: $1 - \cos\phi$, which cancels at small angles, is
-never formed. :func:`exp` uses Rodrigues' own parameters, the Gibbs vector
+never formed. [`exp()`][rodrigues.closed_form.exp] uses Rodrigues' own parameters, the Gibbs vector
 $\mathbf c = \tan(\phi/2)\,\mathbf n$: from $\sin\phi = 2t/(1+t^2)$ and
 $1 - \cos\phi = 2t^2/(1+t^2)$ with $t = \tan(\phi/2)$, \eqref{eq:rodrigues} becomes
 $R = I + \frac{2}{1 + \mathbf c\cdot\mathbf c}([\mathbf c]_\times + [\mathbf c]_\times^2)$:
 one tangent per vector (numpy's tangent is vectorized and several times faster than its sine
-and cosine). :func:`rotate` uses the half angle, $\mathbf q = \sin(\phi/2)\,\mathbf n$ and
+and cosine). [`rotate()`][rodrigues.closed_form.rotate] uses the half angle, $\mathbf q = \sin(\phi/2)\,\mathbf n$ and
 $q_0 = \cos(\phi/2)$, with $\sin\phi = 2q_0\sin(\phi/2)$ and $1 - \cos\phi = 2\sin^2(\phi/2)$,
 \eqref{eq:half-angle}: $R = I + 2q_0[\mathbf q]_\times + 2[\mathbf q]_\times^2$, applied to
 the vectors. In both, $\tan(\phi/2)/\phi$ and $\sin(\phi/2)/\phi$ equal $1/2$ to rounding
@@ -27,7 +27,7 @@ Dtypes
 ``float64`` in, ``float64`` out. ``float32`` input is evaluated in ``float64`` and rounded once
 to ``float32`` on return, so a ``float32`` result is correct to about half a ``float32``
 rounding error; integer input is promoted to ``float64``. Everything else is refused (see
-:mod:`rodrigues._validation`).
+`rodrigues._validation`).
 """
 
 from __future__ import annotations
@@ -193,12 +193,12 @@ def _exp_block_main(
 
     ``out`` is (9, m): row 3i + j receives the entries R_ij. ``buf`` is (16, m) scratch.
 
-    The same arithmetic as :func:`_exp_block`, to the last bit, in 28 ufunc calls per block
+    The same arithmetic as `_exp_block()`, to the last bit, in 28 ufunc calls per block
     instead of 51 and without its mask, several of them on (3, m) slices of the scratch (the
     three components at once). It is exact only for $\phi \ge$ ``_TINY`` (there
     $\mathbf c = \tan(\phi/2)\,\mathbf n$ is far from the subnormals, so halving and doubling
     it are exact) and for $\phi \le$ ``_HUGE``; the caller redoes the other rows with
-    :func:`_exp_block` (tiny angles) or :func:`_exp_fix_huge`.
+    `_exp_block()` (tiny angles) or `_exp_fix_huge()`.
     """
     c, s = buf[0:3], buf[3:6]
     xs, ys, d = buf[6:9], buf[9:12], buf[12:15]
@@ -345,7 +345,7 @@ def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]
 def _exp_single(x: float, y: float, z: float) -> NDArray[np.float64] | None:
     """Rodrigues' formula for one float64 vector in Python floats; None for the batch path.
 
-    The operations of :func:`_exp_block`, in the same order, with numpy's own tangent (not
+    The operations of `_exp_block()`, in the same order, with numpy's own tangent (not
     ``math.tan``, which differs from it in the last bit for about 0.5% of arguments): so the
     result is the batched one to the last bit, for every vector this path takes (all but the
     huge and the non-finite ones, which return None and go through the batched path).
@@ -419,7 +419,7 @@ def rotate(omega: ArrayLike, v: ArrayLike) -> NDArray[np.floating[Any]]:
     - \mathbf v$. In this form no $1 - \cos\phi$ is formed (no cancellation at small angles),
     the part of $\mathbf v$ along the axis passes through untouched, and the norm of
     $\boldsymbol\omega$ is computed with the overflow- and underflow-free scaling of
-    :func:`rodrigues.axis_angle`.
+    [`rodrigues.axis_angle()`][rodrigues.cross.axis_angle].
 
     It never builds the $3 \times 3$ matrices, so rotating $M$ vectors by one rotation, or
     $M$ vectors by $M$ rotations, takes memory proportional to the vectors only.

@@ -1,10 +1,10 @@
 r"""The cross-product matrix $[\boldsymbol\omega]_\times$, its inverse, the axis-angle split and
 the powers of $[\mathbf n]_\times$.
 
-Dtypes follow :mod:`rodrigues._validation`: ``float64`` and ``float32`` input is returned in
+Dtypes follow `rodrigues._validation`: ``float64`` and ``float32`` input is returned in
 the same dtype, integers are promoted to ``float64``, everything else is refused with a
-:class:`TypeError`. :func:`hat` and :func:`vee` only move (and for :func:`vee` average) entries,
-so they are exact in either precision; :func:`axis_angle` evaluates in ``float64`` and rounds
+`TypeError`. [`hat()`][rodrigues.cross.hat] and [`vee()`][rodrigues.cross.vee] only move (and for [`vee()`][rodrigues.cross.vee] average) entries,
+so they are exact in either precision; [`axis_angle()`][rodrigues.cross.axis_angle] evaluates in ``float64`` and rounds
 once to the input's dtype.
 """
 
@@ -53,7 +53,7 @@ def hat(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     -----
     This is \eqref{eq:hat-def}; it is built so that $[\boldsymbol\omega]_\times \mathbf v =
     \boldsymbol\omega \times \mathbf v$ for every $\mathbf v$, \eqref{eq:hat-cross}, and it is
-    skew-symmetric, \eqref{eq:skew}. :func:`vee` is its inverse.
+    skew-symmetric, \eqref{eq:skew}. [`vee()`][rodrigues.cross.vee] is its inverse.
 
     Examples
     --------

@@ -14,7 +14,7 @@ independently of the axis, \eqref{eq:truncation-error} and \eqref{eq:frobenius-e
 For $N = 0$, $E_0 = e^{\phi[\mathbf n]_\times}$ is itself a rotation: $\|E_0\|_2 = 1$ and
 $\|E_0\|_F = \sqrt 3$.
 
-:func:`truncation_error` evaluates $|r_N(i\phi)|$ to about one unit in the last place for
+[`truncation_error()`][rodrigues.error.truncation_error] evaluates $|r_N(i\phi)|$ to about one unit in the last place for
 every $\phi$ and $N$ (including values that underflow), using double-double arithmetic
 (pairs of ``float64`` carrying about 32 digits) so that neither the cancellation in
 $e^{i\phi} - S_N$ nor the rounding of the $N$ products in $\phi^N/N!$ shows in the result.
@@ -322,7 +322,7 @@ def truncation_error(
         Angles $\phi$, any shape. The error depends on $|\phi|$ only (and not on the axis).
     terms : int
         $N \ge 0$, the number of terms kept (powers $k < N$), as in
-        :func:`rodrigues.series.expm_series`.
+        [`rodrigues.series.expm_series()`][rodrigues.series.expm_series].
     norm : {"spectral", "fro"}
         The matrix norm: ``"spectral"`` (the 2-norm, largest singular value) or ``"fro"``
         (Frobenius).
@@ -376,9 +376,9 @@ def truncation_error(
 
     References
     ----------
-    .. [1] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+    1. C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
        matrix, twenty-five years later", SIAM Review 45(1):3-49, 2003, section 2.
-    .. [2] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+    2. N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
        theorem 4.8 (the remainder of a matrix power series) and section 10.3.
 
     Examples
@@ -504,7 +504,7 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     Notes
     -----
     This is \eqref{eq:terms-needed}, computed from the exact errors of
-    :func:`truncation_error`, not from the bound \eqref{eq:lagrange-bound} (which would
+    [`truncation_error()`][rodrigues.error.truncation_error], not from the bound \eqref{eq:lagrange-bound} (which would
     overestimate $N$ by one or two for small angles and by more for large ones). For
     $N \ge |\phi|$ the error decreases with $N$ (checked on a grid of 20001 angles in
     $(0, 100]$ and $N \le 260$), so this is the smallest $N$ with
@@ -513,7 +513,7 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     angle, and at $\phi = 2\pi$ the single term $I$ is exact while $N = 2, 3, \dots$ are
     not; such isolated early hits are not convergence and are skipped. The search runs to
     the first $N \ge |\phi|$ with $|\phi|^N/N! \le$ ``tol`` (beyond which every error is
-    within ``tol`` by the bound) and takes one pass of :func:`truncation_error` with
+    within ``tol`` by the bound) and takes one pass of [`truncation_error()`][rodrigues.error.truncation_error] with
     ``every=True``.
 
     Examples
@@ -598,7 +598,7 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
     The constant is $c = 1$ (``ROUNDING_MODEL_CONSTANT``): over $\phi \in [0.1, 40]$ the
     spectral norm of the error of ``expm_series(hat(omega), N)`` against the exact
     truncated series (high-precision
-    :func:`rodrigues.reference.expm_series_reference`), with $N$ large enough that the
+    [`rodrigues.reference.expm_series_reference()`][rodrigues.reference.expm_series_reference]), with $N$ large enough that the
     truncation is negligible, was between 0.06 and 1.4 times this model for 60 angles
     (geometric mean 0.64), and between 0.35 and 1.4 for $\phi \ge 5$, where the large
     terms dominate (below $\phi \approx 1$ the error is a fraction of one rounding and
@@ -611,9 +611,9 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
 
     References
     ----------
-    .. [1] N. J. Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., SIAM,
+    1. N. J. Higham, "Accuracy and Stability of Numerical Algorithms", 2nd ed., SIAM,
        2002, section 4.2 (recursive summation).
-    .. [2] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+    2. C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
        matrix, twenty-five years later", SIAM Review 45(1):3-49, 2003, section 2.
 
     Examples

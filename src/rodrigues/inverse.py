@@ -1,9 +1,9 @@
 r"""The inverse of Rodrigues' formula: the rotation vector of a rotation matrix.
 
-:func:`log` returns the principal rotation vector $\boldsymbol\omega = \phi\,\mathbf n$,
-$0 \le \phi \le \pi$, with $e^{[\boldsymbol\omega]_\times} = R$; :func:`project_to_rotation`
+[`log()`][rodrigues.inverse.log] returns the principal rotation vector $\boldsymbol\omega = \phi\,\mathbf n$,
+$0 \le \phi \le \pi$, with $e^{[\boldsymbol\omega]_\times} = R$; [`project_to_rotation()`][rodrigues.inverse.project_to_rotation]
 returns the rotation nearest to a matrix that is only nearly one (for example a rotation
-assembled from rounded or measured entries), to be passed to :func:`log` or used as is.
+assembled from rounded or measured entries), to be passed to [`log()`][rodrigues.inverse.log] or used as is.
 
 Dtypes
 ------
@@ -11,8 +11,8 @@ Dtypes
 logarithm itself in numpy's ``longdouble`` (80-bit extended precision on x86-64 Linux; the
 same as ``float64`` on platforms without it), rounded once into the result. ``float32`` input
 is evaluated the same way and rounded once to ``float32`` on return, with the default
-orthogonality tolerance of :func:`log` taken from ``float32``'s epsilon; integer input is
-promoted to ``float64``. Everything else is refused (see :mod:`rodrigues._validation`).
+orthogonality tolerance of [`log()`][rodrigues.inverse.log] taken from ``float32``'s epsilon; integer input is
+promoted to ``float64``. Everything else is refused (see `rodrigues._validation`).
 """
 
 from __future__ import annotations
@@ -80,7 +80,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         $\sqrt{\varepsilon}$ for the dtype of ``R`` ($1.5 \times 10^{-8}$ for ``float64``,
         $3.5 \times 10^{-4}$ for ``float32``): rotations computed in floating point are
         orthogonal to a few $\varepsilon$, so anything farther is not a rotation (pass it
-        through :func:`project_to_rotation` first if it is one only approximately).
+        through [`project_to_rotation()`][rodrigues.inverse.project_to_rotation] first if it is one only approximately).
 
     Returns
     -------
@@ -139,7 +139,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     rounding error of $R$ comparable to $\sin\phi$ does not choose the sign.
 
     Accuracy, measured by ``scripts/bench.py`` against a 60-digit logarithm of the rotation
-    nearest to the given ``float64`` matrix (:func:`rodrigues.reference.log_reference`), as
+    nearest to the given ``float64`` matrix ([`rodrigues.reference.log_reference()`][rodrigues.reference.log_reference]), as
     the largest componentwise error relative to $\|\boldsymbol\omega\|$ over a few hundred
     samples per regime: 0 at $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is
     exactly half the skew part), and at most about 0.45 machine epsilon at small and moderate
@@ -266,7 +266,7 @@ def _log_block(
 ) -> None:
     """out = the principal rotation vectors of an (m, 3, 3) block of rotations.
 
-    Evaluated in the dtype of ``r`` and ``buf`` (``_WIDE`` from :func:`log`), each component
+    Evaluated in the dtype of ``r`` and ``buf`` (``_WIDE`` from [`log()`][rodrigues.inverse.log]), each component
     rounded once, on the way into ``out``.
     """
     a0, a1, a2, t, sn, phi, f = buf[:7]
@@ -485,7 +485,7 @@ def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
     third singular vector's sign is flipped when $\det(UV^T) = -1$ so that the result is a
     rotation and not a reflection. For a matrix within $\delta$ of a rotation the result is
     within about $\delta$ of $M$, and it is the rotation whose logarithm
-    :func:`rodrigues.reference.log_reference` computes.
+    [`rodrigues.reference.log_reference()`][rodrigues.reference.log_reference] computes.
 
     References
     ----------

@@ -13,7 +13,7 @@ The functions loop over the batch in Python, at roughly a millisecond per vector
 they are references, not fast paths.
 
 mpmath is an optional dependency (the ``reference`` extra); it is imported when a function is
-called, and a missing install raises an :class:`ImportError` saying how to get it.
+called, and a missing install raises an `ImportError` saying how to get it.
 """
 
 from __future__ import annotations
@@ -248,7 +248,7 @@ def log_reference(R: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> ND
 
     References
     ----------
-    .. [1] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+    1. N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
        chapter 8 (the polar decomposition) and section 11 (the logarithm).
 
     Examples
@@ -306,7 +306,7 @@ def expm_series_reference(
     A : array_like, shape (..., n, n)
         Square matrices, read exactly.
     terms : int
-        $N \ge 0$, the number of terms kept, as in :func:`rodrigues.series.expm_series`.
+        $N \ge 0$, the number of terms kept, as in [`rodrigues.series.expm_series()`][rodrigues.series.expm_series].
     dps : int
         Significant decimal digits wanted in the result (at least 20).
     as_mpmath : bool
@@ -316,7 +316,7 @@ def expm_series_reference(
     -------
     numpy.ndarray, shape (..., n, n)
         $S_N(A)$, correctly rounded to ``float64``: what
-        :func:`rodrigues.series.expm_series` would return without rounding errors. The
+        [`rodrigues.series.expm_series()`][rodrigues.series.expm_series] would return without rounding errors. The
         difference between the two is the rounding error of the ``float64`` summation,
         \eqref{eq:rounding-model}.
 
@@ -325,7 +325,7 @@ def expm_series_reference(
     ImportError
         If mpmath is not installed.
     TypeError, ValueError
-        As for :func:`rodrigues.series.expm_series`, and for a bad ``dps``.
+        As for [`rodrigues.series.expm_series()`][rodrigues.series.expm_series], and for a bad ``dps``.
 
     Notes
     -----
@@ -395,7 +395,7 @@ def euler_series_reference(
     ImportError
         If mpmath is not installed.
     TypeError, ValueError
-        As for :func:`rodrigues.series.euler_series`, and for a bad ``dps``.
+        As for [`rodrigues.series.euler_series()`][rodrigues.series.euler_series], and for a bad ``dps``.
 
     Examples
     --------
@@ -471,7 +471,7 @@ def truncation_error_reference(
     dps : int
         Significant decimal digits wanted (at least 20).
     norm : {"spectral", "fro"}
-        As in :func:`rodrigues.error.truncation_error`.
+        As in [`rodrigues.error.truncation_error()`][rodrigues.error.truncation_error].
     as_mpmath : bool
         Return ``mpmath.mpf`` numbers (dtype ``object``) instead of ``float64``.
 
@@ -485,11 +485,11 @@ def truncation_error_reference(
     ImportError
         If mpmath is not installed.
     TypeError, ValueError
-        As for :func:`rodrigues.error.truncation_error`, and for a bad ``dps``.
+        As for [`rodrigues.error.truncation_error()`][rodrigues.error.truncation_error], and for a bad ``dps``.
 
     Notes
     -----
-    An independent evaluation for testing :func:`rodrigues.error.truncation_error`: the
+    An independent evaluation for testing [`rodrigues.error.truncation_error()`][rodrigues.error.truncation_error]: the
     plain difference of $e^{i\phi}$ and the partial sum, in a working precision that is
     raised until the digits lost to cancellation (measured, as $\log_{10}$ of the largest
     term over the result) leave ``dps`` of them.

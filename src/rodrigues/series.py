@@ -4,8 +4,8 @@ Everything here sums the series *as written*, term after term, in the working pr
 That is deliberate: these functions are the objects the site studies, including how the
 plain summation loses accuracy in floating point once the terms grow large (the "hump" of
 the chapter on floating point). Nothing is scaled and squared, reordered or compensated; for
-an accurate rotation matrix use :func:`rodrigues.exp` (Rodrigues' formula), and for the exact
-size of the truncation error use :func:`rodrigues.error.truncation_error`.
+an accurate rotation matrix use [`rodrigues.exp()`][rodrigues.closed_form.exp] (Rodrigues' formula), and for the exact
+size of the truncation error use [`rodrigues.error.truncation_error()`][rodrigues.error.truncation_error].
 
 The meaning of ``terms`` is the same everywhere: with $N$ = ``terms``, the powers
 $k = 0, 1, \dots, N - 1$ of the exponential series are kept. So ``expm_series(A, 0)`` is the
@@ -13,8 +13,8 @@ empty sum (the zero matrix), ``expm_series(A, 1)`` is $I$, ``sin_series(phi, N)`
 $k < N$ and ``one_minus_cos_series(phi, N)`` the even $2 \le k < N$, which makes
 ``regrouped_series(omega, N)`` equal to ``expm_series(hat(omega), N)`` in exact arithmetic.
 
-Dtypes follow :mod:`rodrigues._validation`: ``float64`` and ``float32`` input is summed in its
-own precision and returned in the same dtype (the complex results of :func:`euler_series` are
+Dtypes follow `rodrigues._validation`: ``float64`` and ``float32`` input is summed in its
+own precision and returned in the same dtype (the complex results of [`euler_series()`][rodrigues.series.euler_series] are
 ``complex128`` and ``complex64``), integers are promoted to ``float64``.
 
 The terms $|\phi|^k/k!$ grow to about $e^{|\phi|}/\sqrt{2\pi|\phi|}$ before they shrink, and
@@ -22,7 +22,7 @@ the recurrence $t_k = t_{k-1}\phi/k$ multiplies by $\phi$ before it divides by $
 large enough argument (about $|\phi| > 707$ in ``float64``, $|\phi| > 87$ in ``float32``, and
 sooner for matrices with huge entries, whose products overflow on the way) a term or a partial
 sum leaves the dtype's range. Rather than return infinities or NaNs with numpy warnings, every function here
-then raises :class:`SeriesOverflowError` (an :class:`OverflowError` and a :class:`ValueError`),
+then raises [`SeriesOverflowError`][rodrigues.series.SeriesOverflowError] (an `OverflowError` and a `ValueError`),
 naming the argument, the value (the angle for the scalar series) and the term $k$ at which it
 happened. Nothing is rescaled or rerouted to another method: the series is the object studied.
 """
@@ -54,9 +54,9 @@ _ComplexArray = NDArray[np.complexfloating[Any, Any]]
 class SeriesOverflowError(OverflowError, ValueError):
     r"""A term or a partial sum of a series does not fit in the floating-point dtype.
 
-    Raised by every function of :mod:`rodrigues.series` instead of returning infinities or
-    NaNs. It is an :class:`OverflowError` (the result is out of range, as for
-    ``math.exp(1000)``) and a :class:`ValueError` (the argument's value is too large for the
+    Raised by every function of [`rodrigues.series`][rodrigues.series] instead of returning infinities or
+    NaNs. It is an `OverflowError` (the result is out of range, as for
+    ``math.exp(1000)``) and a `ValueError` (the argument's value is too large for the
     series in its dtype), so either ``except`` clause catches it. The message names the
     argument, its offending value and the term $k$ of the series at which the overflow
     happened.
@@ -82,7 +82,7 @@ def _overflow(
     what: str,
     growth: str = "|phi|^k/k! up to k = |phi|",
 ) -> NoReturn:
-    """Raise :class:`SeriesOverflowError` for the term ``k`` of a series."""
+    """Raise [`SeriesOverflowError`][rodrigues.series.SeriesOverflowError] for the term ``k`` of a series."""
     real = np.finfo(dtype)
     where = (
         f"computing the term {what} at k = {k}"
@@ -153,8 +153,8 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
         $A = [\boldsymbol\omega]_\times$ the terms peak near
         $e^{\phi}/\sqrt{2\pi\phi}$, so at about $\phi > 707$ in ``float64``) or its entries
         are huge. The message gives the index of the first such matrix in the batch, its
-        spectral norm and $k$. A subclass of :class:`OverflowError` and of
-        :class:`ValueError`.
+        spectral norm and $k$. A subclass of `OverflowError` and of
+        `ValueError`.
 
     Notes
     -----
@@ -176,12 +176,12 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
 
     References
     ----------
-    .. [1] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+    1. C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
        matrix", SIAM Review 20(4):801-836, 1978; "... twenty-five years later", SIAM Review
        45(1):3-49, 2003, section 2 (Taylor series).
-    .. [2] N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
+    2. N. J. Higham, "Functions of Matrices: Theory and Computation", SIAM, 2008,
        chapter 10.
-    .. [3] A. H. Al-Mohy and N. J. Higham, "A new scaling and squaring algorithm for the
+    3. A. H. Al-Mohy and N. J. Higham, "A new scaling and squaring algorithm for the
        matrix exponential", SIAM J. Matrix Anal. Appl. 31(3):970-989, 2009.
 
     Examples
@@ -295,13 +295,13 @@ def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
         If a term $|\phi|^k/k!$ that is summed, or the partial sum, overflows the dtype
         (about $|\phi| > 707$ in ``float64``, $|\phi| > 87$ in ``float32``, when enough
         terms are kept to reach the largest ones). The message names the first such angle,
-        its index and $k$. A subclass of :class:`OverflowError` and :class:`ValueError`.
+        its index and $k$. A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
     This is \eqref{eq:sin-partial}: the coefficient of $[\mathbf n]_\times$ once the powers
     of $[\mathbf n]_\times$ in $S_N(\phi[\mathbf n]_\times)$ are regrouped,
-    \eqref{eq:regrouped}. It is also the imaginary part of :func:`euler_series`. The terms
+    \eqref{eq:regrouped}. It is also the imaginary part of [`euler_series()`][rodrigues.series.euler_series]. The terms
     $\phi^k/k!$ are formed by the recurrence $t_k = t_{k-1}\phi/k$ and added in increasing
     $k$, in the working precision.
 
@@ -342,7 +342,7 @@ def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
         If a term $\phi^k/k!$ that is summed, or the partial sum, overflows the dtype (see
-        :func:`sin_series`). A subclass of :class:`OverflowError` and :class:`ValueError`.
+        [`sin_series()`][rodrigues.series.sin_series]). A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -379,7 +379,7 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
         Rotation vectors $\boldsymbol\omega = \phi\mathbf n$, any leading batch shape.
     terms : int
         $N \ge 0$, the number of terms of the exponential series kept (see
-        :func:`expm_series`). For $N = 0$ the result is the zero matrix (the $I$ is the
+        [`expm_series()`][rodrigues.series.expm_series]). For $N = 0$ the result is the zero matrix (the $I$ is the
         $k = 0$ term, kept only when $N \ge 1$).
 
     Returns
@@ -397,8 +397,8 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     SeriesOverflowError
         If a summed term $\phi^k/k!$ of $s_N$ or $c_N$ or a partial sum overflows the
         dtype, $\phi = \|\boldsymbol\omega\|$ (see
-        :func:`sin_series`); the message names the angle and the index of the first such
-        vector. A subclass of :class:`OverflowError` and :class:`ValueError`.
+        [`sin_series()`][rodrigues.series.sin_series]); the message names the angle and the index of the first such
+        vector. A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -409,7 +409,7 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     $N$ terms, grouped by the matrix they multiply. In floating point the two differ by
     rounding only. Here $\phi = \|\boldsymbol\omega\|$ is computed with ``hypot`` (no
     overflow or underflow), $\mathbf n = \boldsymbol\omega/\phi$, and $s_N$, $c_N$ come from
-    :func:`sin_series` and :func:`one_minus_cos_series`. At $\boldsymbol\omega = 0$ the axis
+    [`sin_series()`][rodrigues.series.sin_series] and [`one_minus_cos_series()`][rodrigues.series.one_minus_cos_series]. At $\boldsymbol\omega = 0$ the axis
     is undefined but $s_N(0) = c_N(0) = 0$, so the result is $I$ for $N \ge 1$.
 
     Examples
@@ -466,7 +466,7 @@ def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
         If a term $(i\phi)^k/k!$ or the partial sum overflows the dtype (see
-        :func:`sin_series`). A subclass of :class:`OverflowError` and :class:`ValueError`.
+        [`sin_series()`][rodrigues.series.sin_series]). A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -475,7 +475,7 @@ def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
     \eqref{eq:regrouped}; the modulus of its difference from $e^{i\phi}$ is the spectral
     norm of the matrix truncation error, \eqref{eq:truncation-error}. The terms are formed
     by $t_k = t_{k-1}\, i\phi / k$ and added in increasing $k$. See
-    :func:`euler_partial_sums` for all partial sums at once.
+    [`euler_partial_sums()`][rodrigues.series.euler_partial_sums] for all partial sums at once.
 
     Examples
     --------
@@ -514,14 +514,14 @@ def euler_partial_sums(phi: ArrayLike, terms: int) -> _ComplexArray:
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
-        If a term or a partial sum overflows the dtype, as in :func:`euler_series`.
+        If a term or a partial sum overflows the dtype, as in [`euler_series()`][rodrigues.series.euler_series].
 
     Notes
     -----
     Consecutive partial sums of \eqref{eq:euler-partial} are the vertices of the polygonal
     path from 0 to (near) $e^{i\phi}$ in the complex plane: each step is one term
     $(i\phi)^k/k!$, a quarter turn from the previous one. The sums are accumulated exactly
-    as :func:`euler_series` does, so the last entry equals it bit for bit.
+    as [`euler_series()`][rodrigues.series.euler_series] does, so the last entry equals it bit for bit.
 
     Examples
     --------
