@@ -36,7 +36,6 @@ theme:
         name: Switch to the light palette
   features:
     - navigation.instant
-    - navigation.tracking
     - navigation.sections
     - navigation.footer
     - navigation.top

@@ -49,3 +49,40 @@
     );
   });
 })();
+
+// Bring a linked equation or figure into view once the page has settled. Material's
+// instant navigation scrolls to the #fragment as soon as the new content is in place, but
+// KaTeX's fonts and the figures load after that and push the target down; so scroll again
+// when fonts and images are ready. Works for full loads and file:// too.
+(function () {
+  "use strict";
+
+  function settle() {
+    const id = decodeURIComponent(window.location.hash.slice(1));
+    if (!/^(eq|fig)-/.test(id)) {
+      return;
+    }
+    const images = Array.from(document.images).filter(function (img) {
+      return !img.complete;
+    });
+    const loaded = images.map(function (img) {
+      return new Promise(function (resolve) {
+        img.addEventListener("load", resolve, { once: true });
+        img.addEventListener("error", resolve, { once: true });
+      });
+    });
+    const fonts = document.fonts ? document.fonts.ready : Promise.resolve();
+    Promise.all([fonts].concat(loaded)).then(function () {
+      const target = document.getElementById(id);
+      if (target) {
+        target.scrollIntoView({ block: "start" });
+      }
+    });
+  }
+
+  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
+    window.document$.subscribe(settle);
+  } else {
+    window.addEventListener("load", settle);
+  }
+})();
