@@ -1,0 +1,192 @@
+"""Clicking around the site: instant navigation, equation links across pages, the palette.
+
+Over http, Material's instant navigation swaps the page content without a reload: a marker
+set on ``window`` before the click survives only that. Over ``file://`` every click is a
+full load. Either way, a click on an equation reference to another page must land with the
+math rendered and the equation on screen, below the sticky header.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+MARKER = "__rodriguesNoReload"
+
+
+def cross_page_eqref(site: Any, nav_order: list[str]) -> tuple[str, str, str]:
+    """(page, href, target id) of the first equation link in nav order that leaves its page."""
+    for name in nav_order:
+        for ref in site.page(name).root.find_all("a", "eqref"):
+            href = ref.attrs.get("href", "")
+            if href and not href.startswith("#"):
+                target, fragment = site.resolve(name, href)
+                if target and target != name and fragment:
+                    return name, href, fragment
+    pytest.fail("no page links an equation on another page")
+
+
+def open_page(context: Any, url: str) -> tuple[Any, list[str]]:
+    tab = context.new_page()
+    errors: list[str] = []
+    tab.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    tab.on("pageerror", lambda e: errors.append(str(e)))
+    tab.goto(url, wait_until="load")
+    # Instant navigation hooks its click handler once the sitemap has arrived.
+    tab.wait_for_function("() => typeof document$ !== 'undefined'", timeout=10_000)
+    tab.wait_for_timeout(300)
+    tab.evaluate(f"() => {{ window.{MARKER} = true; }}")
+    return tab, errors
+
+
+def link_to(tab: Any, selector: str, href: str, where: str) -> Any:
+    """The first link matching ``selector`` that leads to ``href`` (relative to the page).
+
+    Material rewrites every href to an absolute URL at load time, so links are matched by
+    the URL they resolve to, not by their attribute as built.
+    """
+    found = tab.evaluate(
+        """([selector, href]) => {
+            const url = new URL(href, location.href).href;
+            const link = [...document.querySelectorAll(selector)].find((a) => a.href === url);
+            if (link) { link.setAttribute("data-test-click", ""); }
+            return link !== undefined;
+        }""",
+        [selector, href],
+    )
+    assert found, f"{where}: no link {selector} to {href}"
+    return tab.locator("[data-test-click]").first
+
+
+def kept_document(tab: Any) -> bool:
+    return bool(tab.evaluate(f"() => window.{MARKER} === true"))
+
+
+def assert_equation_on_screen(tab: Any, target: str, where: str) -> None:
+    tab.wait_for_selector(f"[id='{target}']", state="attached", timeout=10_000)
+    try:
+        tab.wait_for_function(
+            """(id) => {
+                const r = document.getElementById(id).getBoundingClientRect();
+                return r.top >= 0 && r.bottom <= window.innerHeight;
+            }""",
+            arg=target,
+            timeout=5_000,
+        )
+    except Exception:  # noqa: BLE001 (report the geometry instead of the timeout)
+        box = tab.evaluate(
+            "(id) => { const r = document.getElementById(id).getBoundingClientRect();"
+            " return [r.top, r.bottom, window.innerHeight, window.scrollY]; }",
+            target,
+        )
+        pytest.fail(
+            f"{where}: #{target} is not within the window after the click "
+            f"(top {box[0]:.0f}, bottom {box[1]:.0f}, window height {box[2]}, scrollY {box[3]})",
+            pytrace=False,
+        )
+    info = tab.evaluate(
+        """(id) => {
+            const el = document.getElementById(id);
+            const header = document.querySelector(".md-header");
+            return {
+                katex: el.querySelectorAll(".katex").length,
+                top: el.getBoundingClientRect().top,
+                header: header ? header.getBoundingClientRect().bottom : 0,
+            };
+        }""",
+        target,
+    )
+    assert info["katex"] > 0, f"{where}: #{target} shows no rendered math"
+    assert info["top"] >= info["header"] - 1, (
+        f"{where}: #{target} is hidden under the sticky header "
+        f"(equation top {info['top']:.0f} px, header bottom {info['header']:.0f} px)"
+    )
+
+
+@pytest.fixture
+def light(browser: Any) -> Any:
+    context = browser.new_context(color_scheme="light", viewport={"width": 1280, "height": 900})
+    context.set_default_timeout(10_000)
+    yield context
+    context.close()
+
+
+def test_instant_navigation_between_chapters(
+    light: Any, server: Any, site: Any, nav_order: list[str]
+) -> None:
+    first, second = nav_order[1], nav_order[2]
+    tab, errors = open_page(light, server.url(first))
+    link_to(tab, ".md-footer__link--next", second, first).click()
+    tab.wait_for_function(
+        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
+    )
+    tab.wait_for_function(
+        "(name) => document.querySelector('article h1') !== null", arg=second, timeout=10_000
+    )
+    how = "rewritten sitemap" if server.rewrites_sitemap else "site_url origin"
+    assert kept_document(tab), (
+        f"clicking 'next' from {first} to {second} over {server.origin} ({how}) reloaded the "
+        "page: instant navigation is not working"
+    )
+    expected_h1 = site.page(second).article.find_all("h1")[0].text().strip().rstrip("¶")
+    shown = tab.inner_text("article h1").strip().rstrip("¶").strip()
+    assert shown == expected_h1.strip(), f"after the click the page shows {shown!r}"
+    assert tab.locator("article .katex").count() > 0 or not site.page(second).root.find_all(
+        cls="katex"
+    ), f"{second}: no rendered math after instant navigation"
+    assert not errors, f"console errors while navigating {first} -> {second}: {errors}"
+    tab.close()
+
+
+@pytest.mark.parametrize("transport", ["http", "file"])
+def test_equation_link_to_another_page(
+    light: Any, server: Any, site: Any, nav_order: list[str], transport: str
+) -> None:
+    page, href, target = cross_page_eqref(site, nav_order)
+    url = server.url(page) if transport == "http" else server.file_url(page)
+    tab, errors = open_page(light, url)
+    link = link_to(tab, "a.eqref", href, page)
+    link.scroll_into_view_if_needed()
+    link.click()
+    destination, _ = site.resolve(page, href)
+    # Not the hash: navigation.tracking rewrites it to the heading in view once scrolled.
+    tab.wait_for_function(
+        "(name) => location.pathname.endsWith('/' + name)", arg=destination, timeout=10_000
+    )
+    where = f"{page} over {transport}: click on {href}"
+    assert_equation_on_screen(tab, target, where)
+    if transport == "http":
+        assert kept_document(tab), f"{where}: the page was reloaded (no instant navigation)"
+    assert not errors, f"{where}: console errors {errors}"
+    tab.close()
+
+
+def test_equation_permalink_on_load(
+    light: Any, server: Any, site: Any, nav_order: list[str]
+) -> None:
+    """Opening page.html#eq-label (a citation) shows that equation below the header."""
+    page, href, target = cross_page_eqref(site, nav_order)
+    destination, _ = site.resolve(page, href)
+    tab = light.new_page()
+    tab.goto(server.url(f"{destination}#{target}"), wait_until="load")
+    assert_equation_on_screen(tab, target, f"opening {destination}#{target}")
+    tab.close()
+
+
+def test_palette_toggle_persists(light: Any, server: Any, nav_order: list[str]) -> None:
+    first, second = nav_order[1], nav_order[2]
+    tab, errors = open_page(light, server.url(first))
+    scheme = "() => document.body.getAttribute('data-md-color-scheme')"
+    assert tab.evaluate(scheme) == "default"
+    tab.locator("label[title='Switch to the dark palette']").first.click()
+    tab.wait_for_function(f"() => ({scheme})() === 'slate'", timeout=5_000)
+    link_to(tab, ".md-footer__link--next", second, first).click()
+    tab.wait_for_function(
+        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
+    )
+    assert tab.evaluate(scheme) == "slate", "the dark palette was lost on navigation"
+    tab.reload(wait_until="load")
+    assert tab.evaluate(scheme) == "slate", "the dark palette was not remembered on reload"
+    assert not errors, f"console errors: {errors}"
+    tab.close()

@@ -1,0 +1,64 @@
+"""The project's own quality gates, as tests: lint, format, types and spelling.
+
+Each test runs one tool the way CI would and fails with that tool's output, so a failure
+reads exactly like running the tool by hand. The tools come from the project's lint group.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+
+CODE = ["src", "scripts", "tests"]
+PROSE = ["docs", "README.md", "CONTRIBUTING.md", "src"]
+
+
+def tool(name: str) -> str:
+    """The tool's executable in this environment (next to the running Python), else PATH."""
+    local = BIN / name
+    if local.is_file():
+        return str(local)
+    found = shutil.which(name)
+    if found is None:
+        pytest.fail(f"{name} is not installed: run `uv sync --locked` (the lint group has it)")
+    return found
+
+
+def run(args: list[str]) -> None:
+    """Run a tool from the project root; fail with its output when it reports anything."""
+    proc = subprocess.run(
+        args, cwd=ROOT, capture_output=True, text=True, encoding="utf-8", check=False
+    )
+    if proc.returncode != 0:
+        command = " ".join([Path(args[0]).name, *args[1:]])
+        output = (proc.stdout + proc.stderr).strip()
+        pytest.fail(f"`{command}` failed (exit {proc.returncode}):\n{output}", pytrace=False)
+
+
+def paths(names: list[str]) -> list[str]:
+    """The paths that exist (a checkout may lack README.md while it is being written)."""
+    return [n for n in names if (ROOT / n).exists()]
+
+
+def test_ruff_check() -> None:
+    run([tool("ruff"), "check", "--no-cache", *paths(CODE)])
+
+
+def test_ruff_format() -> None:
+    run([tool("ruff"), "format", "--check", "--no-cache", *paths(CODE)])
+
+
+def test_mypy_strict() -> None:
+    # The configuration (strict, extra error codes, files = src) is in pyproject.toml.
+    run([tool("mypy"), "--strict", "--no-incremental", "src"])
+
+
+def test_codespell() -> None:
+    run([tool("codespell"), *paths(PROSE)])

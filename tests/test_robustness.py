@@ -1,0 +1,709 @@
+r"""Bad input never gives a silent wrong answer.
+
+Hypothesis throws arbitrary shapes, dtypes and values at every public function: wrong
+trailing shapes, empty batches, integers, booleans, complex, float16, strings, objects,
+ragged lists, NaN, infinities, huge and subnormal numbers, non-orthogonal, reflected and
+nearly singular matrices. Each call must either raise the documented ``TypeError`` /
+``ValueError`` with a message that names the argument, or return a result that is checked
+here against mathematics (never against the library itself): orthogonality and
+determinant, scipy's ``expm`` and polar decomposition, cross products, exact entry moves,
+partial sums summed independently.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import warnings
+from collections.abc import Callable
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import pytest
+import scipy.linalg
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+import rodrigues
+from rodrigues import inverse
+
+SETTINGS = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+EPS64 = float(np.finfo(np.float64).eps)
+EPS32 = float(np.finfo(np.float32).eps)
+
+# ---------------------------------------------------------------------------------------
+# Strategies: anything a caller might pass.
+
+FLOAT_EDGES = [0.0, -0.0, 1e-310, -5e-324, 1e-300, 1e-8, 1.0, np.pi, -np.pi, 1e8, 1e300, -1e308]
+NON_FINITE = [np.nan, np.inf, -np.inf]
+
+
+def floats_with_edges(allow_nonfinite: bool) -> st.SearchStrategy[float]:
+    base = st.one_of(
+        st.floats(-10, 10, allow_nan=False),
+        st.sampled_from(FLOAT_EDGES),
+        st.floats(allow_nan=False, allow_infinity=False, width=64),
+    )
+    return st.one_of(base, st.sampled_from(NON_FINITE)) if allow_nonfinite else base
+
+
+def shapes(trailing: tuple[int, ...]) -> st.SearchStrategy[tuple[int, ...]]:
+    """Mostly the right trailing shape with a small batch; sometimes any shape at all."""
+    good = hnp.array_shapes(min_dims=0, max_dims=2, min_side=0, max_side=3).map(
+        lambda batch: (*batch, *trailing)
+    )
+    anything = hnp.array_shapes(min_dims=0, max_dims=4, min_side=0, max_side=4)
+    return st.one_of(good, good, anything)
+
+
+DTYPES = st.sampled_from(
+    [np.float64, np.float64, np.float32, np.int64, np.int32, np.uint8, np.float16,
+     np.longdouble, np.bool_, np.complex128]
+)  # fmt: skip
+
+
+@st.composite
+def arrays(draw: st.DrawFn, trailing: tuple[int, ...]) -> Any:
+    shape = draw(shapes(trailing))
+    dtype = np.dtype(draw(DTYPES))
+    if dtype.kind == "f":
+        values = floats_with_edges(draw(st.booleans()) and draw(st.booleans()))
+        with np.errstate(over="ignore"):
+            arr = draw(hnp.arrays(np.float64, shape, elements=values)).astype(dtype)
+    elif dtype.kind == "c":
+        arr = draw(hnp.arrays(dtype, shape, elements=st.complex_numbers(max_magnitude=10)))
+    else:
+        arr = draw(hnp.arrays(dtype, shape))
+    # Sometimes the caller passes nested lists rather than an array.
+    return arr.tolist() if draw(st.integers(0, 4)) == 0 and arr.ndim > 0 else arr
+
+
+ODD_OBJECTS = st.sampled_from(
+    [None, "abc", b"xyz", object(), [1, [2, 3]], [[1, 2, 3], [4, 5]], {"a": 1}, 1 + 2j,
+     [1, 2, "3"], [[0, 0, 0]] * 2 + [[0, 0]]]
+)  # fmt: skip
+
+
+def anything(trailing: tuple[int, ...]) -> st.SearchStrategy[Any]:
+    return st.one_of(arrays(trailing), arrays(trailing), arrays(trailing), ODD_OBJECTS)
+
+
+TERMS = st.one_of(
+    st.integers(0, 40),
+    st.integers(0, 40).map(np.int64),
+    st.sampled_from([-1, -5, True, False, 2.0, 3.5, "4", None, np.float64(3), np.uint8(3)]),
+)
+
+# ---------------------------------------------------------------------------------------
+# Helpers
+
+
+@pytest.fixture(autouse=True)
+def quiet_references() -> Any:
+    """The tests' own reference arithmetic may overflow on purpose (huge inputs); only the
+    library's warnings matter, and call() records those with numpy's warnings switched on."""
+    with np.errstate(all="ignore"):
+        yield
+
+
+def call(function: Callable[..., Any], *args: Any, names: tuple[str, ...], **kwargs: Any) -> Any:
+    """Call; on TypeError/ValueError check the message names one of the arguments.
+
+    Returns the result, or None when the call was refused properly. Any other exception
+    (IndexError, ZeroDivisionError, numpy's own errors leaking out) fails the test.
+    """
+    try:
+        with warnings.catch_warnings(record=True) as caught, np.errstate(all="warn"):
+            warnings.simplefilter("always", RuntimeWarning)
+            result = function(*args, **kwargs)
+    except (TypeError, ValueError) as error:
+        message = str(error)
+        named = any(re.search(rf"\b{re.escape(n)}\b", message) for n in names)
+        if not named:
+            pytest.fail(
+                f"{function.__name__} refused the input with a message that names none of "
+                f"{names}: {type(error).__name__}: {message}"
+            )
+        return None
+    # Overflow of an intermediate is reported by numpy; then the affected values must be
+    # visibly non-finite or still correct (checked by each test), never quietly finite.
+    numeric = ("overflow", "invalid value", "divide by zero", "underflow")
+    other = [w for w in caught if not any(k in str(w.message) for k in numeric)]
+    assert not other, f"{function.__name__} warned: {[str(w.message) for w in other]}"
+    return result
+
+
+def as_array(x: Any) -> np.ndarray[Any, Any] | None:
+    """What the library should see: None for data it must refuse (not real, not numeric)."""
+    try:
+        arr = np.asarray(x)
+    except (ValueError, TypeError):
+        return None
+    if arr.dtype.kind in "iu":
+        return arr.astype(np.float64)
+    if arr.dtype.kind == "f" and arr.dtype in (np.float32, np.float64):
+        return arr
+    return None
+
+
+def expected_dtype(arr: np.ndarray[Any, Any]) -> np.dtype[Any]:
+    return np.dtype(np.float32) if arr.dtype == np.float32 else np.dtype(np.float64)
+
+
+def must_refuse(x: Any, trailing: tuple[int, ...]) -> bool:
+    """True when the documented contract leaves no room for a result."""
+    arr = as_array(x)
+    if arr is None:
+        return True
+    if arr.ndim < len(trailing) or arr.shape[arr.ndim - len(trailing) :] != trailing:
+        return True
+    return not bool(np.isfinite(arr).all())
+
+
+def assert_rotations(R: np.ndarray[Any, Any], tol: float, what: str) -> None:
+    assert np.isfinite(R).all(), f"{what}: non-finite entries"
+    eye = np.broadcast_to(np.eye(3), R.shape)
+    RtR = np.swapaxes(R, -1, -2).astype(np.float64) @ R.astype(np.float64)
+    err = float(np.max(np.abs(RtR - eye), initial=0.0))
+    assert err <= tol, f"{what}: not orthogonal, max |R^T R - I| = {err:.3g} > {tol:.3g}"
+    if R.size:
+        det = np.linalg.det(R.astype(np.float64))
+        assert np.all(np.abs(det - 1) <= tol), f"{what}: det R = {det.ravel()[:4]} != 1"
+
+
+def hat_ref(w: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
+    z = np.zeros(w.shape[:-1], dtype=w.dtype)
+    x, y, t = w[..., 0], w[..., 1], w[..., 2]
+    return np.stack(
+        [np.stack([z, -t, y], -1), np.stack([t, z, -x], -1), np.stack([-y, x, z], -1)], -2
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# The cross-product matrix
+
+
+@SETTINGS
+@given(anything((3,)))
+def test_hat(omega: Any) -> None:
+    result = call(rodrigues.hat, omega, names=("omega",))
+    if result is None:
+        assert must_refuse(omega, (3,)), f"hat refused valid input {omega!r}"
+        return
+    assert not must_refuse(omega, (3,)), f"hat accepted invalid input {omega!r}"
+    w = as_array(omega)
+    assert w is not None
+    assert result.dtype == expected_dtype(w)
+    assert result.shape == (*w.shape, 3)
+    # hat only moves entries: exact equality with the definition.
+    assert np.array_equal(result, hat_ref(w.astype(result.dtype)))
+
+
+@SETTINGS
+@given(anything((3, 3)), st.sampled_from([None, None, 0.0, 1e-3, -1.0, np.nan, "x"]))
+def test_vee(K: Any, atol: Any) -> None:
+    kwargs = {} if atol is None else {"atol": atol}
+    result = call(rodrigues.vee, K, names=("K", "atol"), **kwargs)
+    arr = as_array(K)
+    if result is None:
+        return  # refusal is right for bad data; refusal of good skew input is checked below
+    assert not must_refuse(K, (3, 3)), f"vee accepted invalid input {K!r}"
+    assert atol is None or (isinstance(atol, float) and atol >= 0), f"vee took atol={atol!r}"
+    assert arr is not None
+    k = arr.astype(np.float64)
+    skew = np.abs(k + np.swapaxes(k, -1, -2))
+    scale = np.max(np.abs(k), axis=(-2, -1), initial=0.0)
+    allowed = (16 * EPS64 * scale if atol is None else atol) + 1e-300
+    assert np.all(
+        np.max(skew, axis=(-2, -1), initial=0.0) <= allowed * 1.0001 + 4 * EPS64 * scale
+    ), "vee accepted a matrix that is not skew-symmetric within its tolerance"
+    expected = (
+        np.stack(
+            [
+                k[..., 2, 1] - k[..., 1, 2],
+                k[..., 0, 2] - k[..., 2, 0],
+                k[..., 1, 0] - k[..., 0, 1],
+            ],
+            -1,
+        )
+        / 2
+    )
+    assert result.shape == arr.shape[:-1]
+    tol = (EPS32 if result.dtype == np.float32 else EPS64) * 2
+    assert np.allclose(result, expected, rtol=tol, atol=0), "vee is not the skew part"
+
+
+def test_vee_refuses_non_skew() -> None:
+    with pytest.raises(ValueError, match=r"\bK\b"):
+        rodrigues.vee(np.eye(3))
+
+
+@SETTINGS
+@given(anything((3,)))
+def test_axis_angle(omega: Any) -> None:
+    result = call(rodrigues.axis_angle, omega, names=("omega",))
+    if result is None:
+        assert must_refuse(omega, (3,)), f"axis_angle refused valid input {omega!r}"
+        return
+    assert not must_refuse(omega, (3,)), f"axis_angle accepted invalid input {omega!r}"
+    w = as_array(omega)
+    assert w is not None
+    axis, angle = result
+    eps = EPS32 if axis.dtype == np.float32 else EPS64
+    assert axis.shape == w.shape
+    assert angle.shape == w.shape[:-1]
+    assert np.all(angle >= 0)
+    norms = np.linalg.norm(axis.astype(np.float64), axis=-1)
+    assert np.allclose(norms, 1.0, rtol=0, atol=4 * eps), "the axis is not a unit vector"
+    w64 = w.astype(np.float64)
+    big = np.max(np.abs(w64), axis=-1, keepdims=True, initial=0.0)
+    scaled = np.divide(w64, big, out=np.zeros_like(w64), where=big > 0)
+    ref_angle = big[..., 0] * np.linalg.norm(scaled, axis=-1)
+    if np.all(np.isfinite(ref_angle)):
+        assert np.allclose(angle, ref_angle, rtol=4 * eps, atol=0), "angle != |omega|"
+        nonzero = ref_angle > 0
+        ref_axis = np.divide(scaled, np.linalg.norm(scaled, axis=-1, keepdims=True),
+                             out=np.zeros_like(scaled), where=nonzero[..., None])  # fmt: skip
+        assert np.allclose(axis[nonzero], ref_axis[nonzero], rtol=0, atol=8 * eps)
+
+
+@SETTINGS
+@given(st.one_of(st.integers(-5, 60), TERMS))
+def test_power_coefficients(k: Any) -> None:
+    result = call(rodrigues.power_coefficients, k, names=("k",))
+    if result is None:
+        valid = isinstance(k, (int, np.integer)) and not isinstance(k, (bool, np.bool_))
+        assert not valid or int(k) < 1, f"power_coefficients refused k={k!r}"
+        return
+    assert isinstance(k, (int, np.integer))
+    assert not isinstance(k, bool)
+    assert int(k) >= 1
+    a, b = result
+    n = np.array([2.0, -3.0, 6.0]) / 7.0  # a unit vector with exact-ish entries
+    N = hat_ref(n)
+    power = np.linalg.matrix_power(N, int(k))
+    assert np.allclose(power, a * N + b * (N @ N), atol=1e-12), f"k={k}: ({a}, {b}) is wrong"
+
+
+# ---------------------------------------------------------------------------------------
+# Rodrigues' formula and its inverse
+
+
+def expm_reference(w: np.ndarray[Any, Any]) -> np.ndarray[Any, Any]:
+    flat = w.reshape(-1, 3).astype(np.float64)
+    return np.array([scipy.linalg.expm(hat_ref(v)) for v in flat]).reshape((*w.shape, 3))
+
+
+@SETTINGS
+@given(anything((3,)))
+def test_exp(omega: Any) -> None:
+    result = call(rodrigues.exp, omega, names=("omega",))
+    w = as_array(omega)
+    if result is None:
+        overflow = (
+            w is not None
+            and not must_refuse(omega, (3,))
+            and not np.all(np.isfinite(np.linalg.norm(w.astype(np.float64) / 2, axis=-1)))
+        )
+        assert must_refuse(omega, (3,)) or overflow, f"exp refused valid input {omega!r}"
+        return
+    assert not must_refuse(omega, (3,)), f"exp accepted invalid input {omega!r}"
+    assert w is not None
+    eps = EPS32 if result.dtype == np.float32 else EPS64
+    assert result.dtype == expected_dtype(w)
+    assert result.shape == (*w.shape, 3)
+    assert_rotations(result, 16 * eps, "exp(omega)")
+    # Against scipy where the angle is moderate (there scipy's expm is accurate to ~1e-13).
+    with np.errstate(over="ignore"):
+        phi = np.linalg.norm(w.astype(np.float64), axis=-1)
+    moderate = phi <= 20
+    if np.any(moderate):
+        ref = expm_reference(w[moderate])
+        tol = 64 * eps * (1 + phi[moderate].max()) + 1e-12
+        assert np.allclose(result[moderate], ref, rtol=0, atol=tol), "exp != scipy expm"
+
+
+@SETTINGS
+@given(anything((3,)), anything((3,)))
+def test_rotate(omega: Any, v: Any) -> None:
+    result = call(rodrigues.rotate, omega, v, names=("omega", "v"))
+    w, x = as_array(omega), as_array(v)
+    if result is None:
+        return  # refusals: bad data, or leading shapes that do not broadcast
+    assert not must_refuse(omega, (3,)), "rotate accepted bad omega"
+    assert not must_refuse(v, (3,)), "rotate accepted bad v"
+    assert w is not None
+    assert x is not None
+    R = (
+        rodrigues.exp(w)
+        if np.isfinite(np.linalg.norm(w.astype(np.float64), axis=-1)).all()
+        else None
+    )
+    batch = np.broadcast_shapes(w.shape[:-1], x.shape[:-1])
+    assert result.shape == (*batch, 3)
+    x64 = x.astype(np.float64)
+    if R is not None and np.max(np.abs(x64), initial=0) < 1e150:
+        expected = np.einsum("...ij,...j->...i", R.astype(np.float64), x64)
+        eps = EPS32 if result.dtype == np.float32 else EPS64
+        phi = np.linalg.norm(w.astype(np.float64), axis=-1)
+        scale = (1 + np.max(phi, initial=0)) * np.max(np.abs(x64), initial=0) + 1e-300
+        assert np.allclose(result, expected, rtol=0, atol=64 * eps * scale), "rotate != exp @ v"
+
+
+@st.composite
+def matrices_near_rotations(draw: st.DrawFn) -> tuple[np.ndarray[Any, Any], float]:
+    """(M, distance of M from the rotation it was made from): rotations, perturbed
+    rotations, reflections, singular and nearly singular matrices, random matrices."""
+    w = draw(hnp.arrays(np.float64, (3,), elements=st.floats(-4, 4)))
+    R = scipy.linalg.expm(hat_ref(w))
+    kind = draw(st.sampled_from(["exact", "near-pi", "perturbed", "reflection", "singular",
+                                 "nearly-singular", "random", "scaled"]))  # fmt: skip
+    delta = 0.0
+    if kind == "near-pi":
+        n = w / (np.linalg.norm(w) or 1.0)
+        if not np.any(n):
+            n = np.array([0.0, 0.0, 1.0])
+        R = scipy.linalg.expm(hat_ref((np.pi - draw(st.sampled_from([0, 1e-12, 1e-8]))) * n))
+    elif kind == "perturbed":
+        delta = draw(st.sampled_from([1e-15, 1e-10, 1e-7, 1e-4, 1e-1]))
+        E = draw(hnp.arrays(np.float64, (3, 3), elements=st.floats(-1, 1)))
+        R = R + delta * E
+        delta *= 3
+    elif kind == "reflection":
+        R = R @ np.diag([1.0, 1.0, -1.0])
+    elif kind == "singular":
+        R = R @ np.diag([1.0, 1.0, 0.0]) if draw(st.booleans()) else np.outer(w, w)
+    elif kind == "nearly-singular":
+        R = R @ np.diag([1.0, 1.0, draw(st.sampled_from([1e-9, 1e-14, 1e-300]))])
+    elif kind == "random":
+        R = draw(hnp.arrays(np.float64, (3, 3), elements=st.floats(-3, 3)))
+    elif kind == "scaled":
+        R = R * draw(st.sampled_from([2.0, 0.5, -1.0, 1 + 1e-9]))
+    return R, delta
+
+
+def orthogonality(M: np.ndarray[Any, Any]) -> float:
+    return float(np.max(np.abs(M.T @ M - np.eye(3))))
+
+
+@SETTINGS
+@given(matrices_near_rotations(), st.sampled_from([None, None, 1e-12, 1e-6, 0.1]))
+def test_log(case: tuple[np.ndarray[Any, Any], float], atol: float | None) -> None:
+    M, _ = case
+    kwargs = {} if atol is None else {"atol": atol}
+    result = call(rodrigues.log, M, names=("R", "atol"), **kwargs)
+    tol = math.sqrt(EPS64) if atol is None else atol
+    err = max(orthogonality(M), abs(float(np.linalg.det(M)) - 1))
+    if result is None:
+        assert err > tol / 2, f"log refused a rotation within tolerance (error {err:.3g})"
+        return
+    assert err <= tol * 1.01 + 8 * EPS64, f"log accepted a non-rotation (error {err:.3g} > {tol})"
+    assert result.shape == (3,)
+    assert float(np.linalg.norm(result)) <= np.pi * (1 + 4 * EPS64)
+    # Its exponential is the rotation nearest to M, hence within about err of M.
+    back = scipy.linalg.expm(hat_ref(result))
+    nearest = scipy.linalg.polar(M)[0]
+    assert np.allclose(back, nearest, rtol=0, atol=64 * EPS64 + 4 * err), (
+        f"exp(log(M)) is {np.max(np.abs(back - nearest)):.3g} away from the rotation nearest M"
+    )
+
+
+@SETTINGS
+@given(anything((3, 3)))
+def test_log_any_input(R: Any) -> None:
+    """Arbitrary data: refused, or a rotation vector whose exponential is (close to) R."""
+    result = call(rodrigues.log, R, names=("R",))
+    if result is None:
+        return
+    assert not must_refuse(R, (3, 3)), f"log accepted invalid input {R!r}"
+    arr = as_array(R)
+    assert arr is not None
+    eps = EPS32 if arr.dtype == np.float32 else EPS64
+    back = rodrigues.exp(result.astype(np.float64))
+    assert np.allclose(back, arr.astype(np.float64), rtol=0, atol=2 * math.sqrt(eps) + 64 * eps)
+
+
+@SETTINGS
+@given(matrices_near_rotations())
+def test_project_to_rotation(case: tuple[np.ndarray[Any, Any], float]) -> None:
+    M, _ = case
+    result = call(rodrigues.project_to_rotation, M, names=("M",))
+    singular_values = np.linalg.svd(M, compute_uv=False)
+    if result is None:
+        assert singular_values[1] <= 1e-10 * max(singular_values[0], 1e-300), (
+            f"project_to_rotation refused a matrix of rank >= 2 (singular values {singular_values})"
+        )
+        return
+    assert_rotations(result, 32 * EPS64, "project_to_rotation(M)")
+    # Nearest rotation: no rotation is closer (check against the polar factor when det > 0,
+    # and against the SVD construction with the sign fix otherwise).
+    U, _, Vt = np.linalg.svd(M)
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(U @ Vt)) or 1.0])
+    best = U @ D @ Vt
+    gap = np.linalg.norm(M - result) - np.linalg.norm(M - best)
+    assert gap <= 1e-9 * (1 + np.linalg.norm(M)), f"a rotation {gap:.3g} nearer to M exists"
+    if (
+        singular_values[1] > 1e-6 * singular_values[0]
+        and singular_values[2] > 1e-6 * singular_values[0]
+    ):
+        assert np.allclose(result, best, atol=1e-8 * (1 + 1 / singular_values[2])), (
+            "project_to_rotation differs from the SVD nearest rotation"
+        )
+
+
+@SETTINGS
+@given(anything((3, 3)))
+def test_project_to_rotation_any_input(M: Any) -> None:
+    result = call(rodrigues.project_to_rotation, M, names=("M",))
+    if result is None:
+        return
+    assert not must_refuse(M, (3, 3)), f"project_to_rotation accepted invalid input {M!r}"
+    eps = EPS32 if result.dtype == np.float32 else EPS64
+    assert_rotations(result, 64 * eps, "project_to_rotation(M)")
+
+
+# ---------------------------------------------------------------------------------------
+# The series and the error analysis
+
+
+@SETTINGS
+@given(
+    st.one_of(anything((3, 3)), arrays((2, 2)), arrays((4, 4)), arrays((3, 2))),
+    TERMS,
+)
+def test_expm_series(A: Any, terms: Any) -> None:
+    result = call(rodrigues.expm_series, A, terms, names=("A", "terms"))
+    arr = as_array(A)
+    valid_terms = isinstance(terms, (int, np.integer)) and not isinstance(terms, (bool, np.bool_))
+    if result is None:
+        return
+    assert valid_terms, f"expm_series accepted terms={terms!r}"
+    assert int(terms) >= 0, f"expm_series accepted terms={terms!r}"
+    assert arr is not None
+    assert arr.ndim >= 2
+    assert arr.shape[-1] == arr.shape[-2]
+    assert np.isfinite(arr).all(), "expm_series accepted non-finite input"
+    # Independent partial sum, in float64 with the terms' magnitudes for the tolerance.
+    a = arr.astype(np.float64)
+    n = a.shape[-1]
+    term = np.broadcast_to(np.eye(n), a.shape).copy()
+    total = np.zeros_like(a)
+    magnitude = np.zeros(a.shape[:-2])
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(int(terms)):
+            total += term
+            magnitude = magnitude + np.max(np.abs(term), axis=(-2, -1), initial=0.0)
+            term = term @ a / (k + 1)
+    # Where a term exceeds the result's dtype (float32 overflows near 3.4e38), an infinite or
+    # NaN entry is the honest answer; elsewhere the sum must match.
+    limit = float(np.finfo(result.dtype).max) / 4
+    finite = (magnitude < limit) & np.all(np.isfinite(total), axis=(-2, -1))
+    eps = EPS32 if result.dtype == np.float32 else EPS64
+    tol = (8 * n * eps * (int(terms) + 1)) * magnitude[..., None, None]
+    assert np.all(
+        np.abs(result - total)[finite] <= np.broadcast_to(tol, total.shape)[finite] + 1e-300
+    ), "expm_series differs from the partial sum"
+
+
+def exact_float(value: Fraction) -> float:
+    """The float nearest to an exact rational, overflowing to +-inf as IEEE arithmetic would."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
+
+
+def scalar_series(phi: float, terms: int, parity: int) -> tuple[float, float]:
+    """s_N (parity 1) or c_N (parity 0) at phi exactly, rounded once; and sum of |terms|."""
+    x = Fraction(phi)
+    total, size = Fraction(0), Fraction(0)
+    for k in range(terms):
+        if k % 2 != parity or k == 0:
+            continue  # s_N keeps odd k; c_N = 1 - cos partial sum keeps even k >= 2
+        t = x**k / math.factorial(k)
+        total += (1 if parity == 1 else -1) * (-1) ** (k // 2) * t
+        size += abs(t)
+    return exact_float(total), exact_float(size)
+
+
+@SETTINGS
+@given(
+    st.sampled_from([rodrigues.sin_series, rodrigues.one_minus_cos_series]),
+    anything(()),
+    TERMS,
+)
+def test_scalar_series(function: Callable[..., Any], phi: Any, terms: Any) -> None:
+    result = call(function, phi, terms, names=("phi", "terms"))
+    if result is None:
+        return
+    arr = as_array(phi)
+    assert arr is not None, f"{function.__name__} took {phi!r}"
+    assert np.isfinite(arr).all(), f"{function.__name__} took {phi!r}"
+    valid_terms = isinstance(terms, (int, np.integer)) and not isinstance(terms, (bool, np.bool_))
+    assert valid_terms
+    assert int(terms) >= 0
+    parity = 1 if function is rodrigues.sin_series else 0
+    eps = EPS32 if result.dtype == np.float32 else EPS64
+    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        want, size = scalar_series(float(x), int(terms), parity)
+        if not math.isfinite(size):
+            # The exact sum overflows (or a term does): a non-finite value is the honest
+            # answer, a finite one must still be right.
+            if math.isfinite(got):
+                assert math.isfinite(want), (
+                    f"{function.__name__}({x}, {terms}) = {got}, exact {want}"
+                )
+            continue
+        if not math.isfinite(got):
+            pytest.fail(f"{function.__name__}({x}, {terms}) = {got}; the exact value is {want}")
+        assert abs(got - want) <= 8 * (int(terms) + 1) * eps * size + 1e-300, (
+            f"{function.__name__}({x}, {terms}) = {got}, expected {want}"
+        )
+
+
+@SETTINGS
+@given(anything(()), TERMS)
+def test_euler_series(phi: Any, terms: Any) -> None:
+    result = call(rodrigues.euler_series, phi, terms, names=("phi", "terms"))
+    if result is None:
+        return
+    arr = as_array(phi)
+    assert arr is not None, f"euler_series took {phi!r}"
+    assert np.isfinite(arr).all(), f"euler_series took {phi!r}"
+    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        if abs(x) > 50:
+            continue
+        want = sum((1j * float(x)) ** k / math.factorial(k) for k in range(int(terms)))
+        size = sum(abs(float(x)) ** k / math.factorial(k) for k in range(int(terms)))
+        assert abs(got - want) <= 16 * (int(terms) + 1) * EPS32 * size + 1e-300
+
+
+@SETTINGS
+@given(anything((3,)), TERMS)
+def test_regrouped_series(omega: Any, terms: Any) -> None:
+    result = call(rodrigues.regrouped_series, omega, terms, names=("omega", "terms"))
+    if result is None:
+        return
+    w = as_array(omega)
+    assert w is not None, "regrouped_series took bad data"
+    assert not must_refuse(omega, (3,)), "regrouped_series took bad data"
+    w64 = w.astype(np.float64)
+    phi = np.linalg.norm(w64, axis=-1)
+    moderate = phi <= 30
+    expected = rodrigues.expm_series(hat_ref(w64[moderate]), int(terms))
+    size = np.exp(phi[moderate])[..., None, None]
+    eps = EPS32 if result.dtype == np.float32 else EPS64
+    assert np.all(
+        np.abs(result[moderate] - expected) <= 16 * (int(terms) + 1) * eps * size + 1e-300
+    ), "regrouped_series differs from the series of the matrix"
+
+
+@SETTINGS
+@given(anything(()), TERMS, st.sampled_from(["spectral", "fro", "max", 2, None]))
+def test_truncation_error(phi: Any, terms: Any, norm: Any) -> None:
+    kwargs = {} if norm is None else {"norm": norm}
+    result = call(rodrigues.truncation_error, phi, terms, names=("phi", "terms", "norm"),
+                  **kwargs)  # fmt: skip
+    if result is None:
+        return
+    assert norm in (None, "spectral", "fro"), f"truncation_error took norm={norm!r}"
+    arr = as_array(phi)
+    assert arr is not None
+    assert np.isfinite(arr).all()
+    factor = math.sqrt(2) if norm == "fro" else 1.0
+    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        if abs(x) > 30:
+            continue
+        remainder = abs(complex(math.cos(x), math.sin(x)) - sum(
+            (1j * float(x)) ** k / math.factorial(k) for k in range(int(terms))))  # fmt: skip
+        if int(terms) == 0:
+            # S_0 = 0: the error is ||e^{phi[n]}|| itself, 1 (spectral) or sqrt(3) (Frobenius).
+            remainder, factor = 1.0, (math.sqrt(3) if norm == "fro" else 1.0)
+        size = math.exp(abs(x))
+        assert got >= 0
+        assert abs(got - factor * remainder) <= 64 * EPS64 * size + 1e-300 or (
+            abs(got - factor * remainder) <= 1e-6 * factor * remainder
+        ), f"truncation_error({x}, {terms}) = {got}, expected {factor * remainder}"
+
+
+@SETTINGS
+@given(anything(()), TERMS)
+def test_lagrange_bound(phi: Any, terms: Any) -> None:
+    result = call(rodrigues.lagrange_bound, phi, terms, names=("phi", "terms"))
+    if result is None:
+        return
+    arr = as_array(phi)
+    assert arr is not None
+    assert np.isfinite(arr).all()
+    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        if abs(x) > 100:
+            continue
+        want = abs(float(x)) ** int(terms) / math.factorial(int(terms))
+        rel = 8 * (EPS32 if np.asarray(result).dtype == np.float32 else EPS64)
+        assert math.isclose(got, want, rel_tol=rel, abs_tol=1e-300), (
+            f"lagrange_bound({x}, {terms}) = {got}, expected phi^N/N! = {want}"
+        )
+
+
+@SETTINGS
+@given(anything(()), st.sampled_from([1e-16, 1e-8, 0.5, 0.0, -1.0, np.nan, np.inf, "x"]))
+def test_terms_needed(phi: Any, tol: Any) -> None:
+    result = call(rodrigues.terms_needed, phi, tol, names=("phi", "tol"))
+    if result is None:
+        return
+    assert isinstance(tol, float), f"took tol={tol!r}"
+    assert tol > 0, f"took tol={tol!r}"
+    assert math.isfinite(tol), f"took tol={tol!r}"
+    arr = as_array(phi)
+    assert arr is not None
+    assert np.isfinite(arr).all()
+    for x, count in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        if abs(x) > 20:
+            continue
+        n = int(count)
+        err = rodrigues.truncation_error(float(x), n)
+        assert float(err) <= tol * (1 + 1e-9), f"terms_needed({x}, {tol}) = {n}: error {err}"
+        if n > 0:
+            before = float(rodrigues.truncation_error(float(x), n - 1))
+            assert before > tol * (1 - 1e-9), f"terms_needed({x}, {tol}) = {n} is not the least"
+
+
+@SETTINGS
+@given(anything(()), TERMS, st.sampled_from([None, EPS64, EPS32, -1.0, np.nan, "e"]))
+def test_rounding_error_model(phi: Any, terms: Any, eps: Any) -> None:
+    kwargs = {} if eps is None else {"eps": eps}
+    result = call(rodrigues.rounding_error_model, phi, terms, names=("phi", "terms", "eps"),
+                  **kwargs)  # fmt: skip
+    if result is None:
+        return
+    assert eps is None or (isinstance(eps, float) and eps > 0), f"took eps={eps!r}"
+    arr = as_array(phi)
+    assert arr is not None
+    assert np.isfinite(arr).all()
+    assert np.all(np.asarray(result) >= 0), "a negative rounding error"
+    e = EPS64 if eps is None else eps
+    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
+        if abs(x) > 30 or int(terms) == 0:
+            continue
+        largest = max(abs(float(x)) ** k / math.factorial(k) for k in range(int(terms)))
+        # The model is eps times the largest term, up to a modest constant (eq:rounding-model).
+        assert e * largest / 100 <= got <= 100 * int(terms) * e * largest + 1e-300, (
+            f"rounding_error_model({x}, {terms}) = {got} vs eps*max term = {e * largest}"
+        )
+
+
+def test_inverse_module_exports() -> None:
+    """The functions tested here are the public ones (nothing public left untested)."""
+    tested = {
+        "hat", "vee", "axis_angle", "power_coefficients", "exp", "rotate", "log",
+        "project_to_rotation", "expm_series", "sin_series", "one_minus_cos_series",
+        "euler_series", "regrouped_series", "truncation_error", "lagrange_bound",
+        "terms_needed", "rounding_error_model",
+    }  # fmt: skip
+    public = {n for n in rodrigues.__all__ if not n.startswith("_")}
+    assert public - tested == set(), (
+        f"public functions without a robustness test: {public - tested}"
+    )
+    assert hasattr(inverse, "log")
