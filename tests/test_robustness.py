@@ -581,6 +581,27 @@ def test_euler_series(phi: Any, terms: Any) -> None:
 
 
 @SETTINGS
+@given(anything(()), TERMS)
+def test_euler_partial_sums(phi: Any, terms: Any) -> None:
+    result = call(rodrigues.euler_partial_sums, phi, terms, names=("phi", "terms"))
+    if result is None:
+        return
+    arr = as_array(phi)
+    assert arr is not None, f"euler_partial_sums took {phi!r}"
+    assert np.isfinite(arr).all(), f"euler_partial_sums took {phi!r}"
+    sums = np.asarray(result).reshape(arr.size, int(terms) + 1)
+    for x, row in zip(arr.astype(np.float64).ravel(), sums, strict=True):
+        if abs(x) > 50:
+            continue
+        for m, got in enumerate(row):
+            want = sum((1j * float(x)) ** k / math.factorial(k) for k in range(m))
+            size = sum(abs(float(x)) ** k / math.factorial(k) for k in range(m))
+            assert abs(got - want) <= 16 * (m + 1) * EPS32 * size + 1e-300, (
+                f"euler_partial_sums({x}, {terms})[{m}] = {got}, expected {want}"
+            )
+
+
+@SETTINGS
 @given(anything((3,)), TERMS)
 def test_regrouped_series(omega: Any, terms: Any) -> None:
     result = call(rodrigues.regrouped_series, omega, terms, names=("omega", "terms"))
@@ -641,8 +662,11 @@ def test_lagrange_bound(phi: Any, terms: Any) -> None:
         if abs(x) > 100:
             continue
         want = abs(float(x)) ** int(terms) / math.factorial(int(terms))
-        rel = 8 * (EPS32 if np.asarray(result).dtype == np.float32 else EPS64)
-        assert math.isclose(got, want, rel_tol=rel, abs_tol=1e-300), (
+        f32 = np.asarray(result).dtype == np.float32
+        rel = 8 * (EPS32 if f32 else EPS64)
+        # A float32 result below 2^-126 is subnormal: its spacing, not eps, bounds the error.
+        tiny = float(np.finfo(np.float32).smallest_subnormal) if f32 else 1e-300
+        assert math.isclose(got, want, rel_tol=rel, abs_tol=tiny), (
             f"lagrange_bound({x}, {terms}) = {got}, expected phi^N/N! = {want}"
         )
 
@@ -699,10 +723,15 @@ def test_inverse_module_exports() -> None:
     tested = {
         "hat", "vee", "axis_angle", "power_coefficients", "exp", "rotate", "log",
         "project_to_rotation", "expm_series", "sin_series", "one_minus_cos_series",
-        "euler_series", "regrouped_series", "truncation_error", "lagrange_bound",
+        "euler_series", "euler_partial_sums", "regrouped_series", "truncation_error",
+        "lagrange_bound",
         "terms_needed", "rounding_error_model",
     }  # fmt: skip
-    public = {n for n in rodrigues.__all__ if not n.startswith("_")}
+    public = {
+        n
+        for n in rodrigues.__all__
+        if not n.startswith("_") and not isinstance(getattr(rodrigues, n), type)
+    }
     assert public - tested == set(), (
         f"public functions without a robustness test: {public - tested}"
     )

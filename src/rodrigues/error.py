@@ -475,6 +475,10 @@ def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
     return _as_result(values, x_in)
 
 
+#: The largest angle `terms_needed` accepts.
+TERMS_NEEDED_MAX_ANGLE = 1e4
+
+
 def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray[np.int64]:
     r"""The number of terms from which on the series is within ``tol`` of the rotation.
 
@@ -498,8 +502,9 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     TypeError
         If ``phi`` or ``tol`` is not real numeric data.
     ValueError
-        If ``phi`` is not finite, ``tol`` is not a finite positive number, or ``norm`` is
-        not one of the two names.
+        If ``phi`` is not finite or exceeds `TERMS_NEEDED_MAX_ANGLE` ($10^4$) in absolute
+        value, ``tol`` is not a finite positive number, or ``norm`` is not one of the two
+        names.
 
     Notes
     -----
@@ -539,6 +544,16 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     x = np.abs(x_in.astype(np.float64)).ravel()
     if x.size == 0:
         return np.zeros(x_in.shape, dtype=np.int64)
+    # Every N up to the answer (about e|phi| + 40) is evaluated exactly: beyond this angle
+    # that would take minutes and gigabytes, so refuse instead of appearing to hang.
+    if x.max() > TERMS_NEEDED_MAX_ANGLE:
+        where = int(np.argmax(x))
+        msg = (
+            f"phi must have |phi| <= {TERMS_NEEDED_MAX_ANGLE:g} for terms_needed "
+            f"(about {math.e * TERMS_NEEDED_MAX_ANGLE:.0f} terms); got {float(x[where])!r} at flat "
+            f"index {where}; reduce the angle modulo 2 pi first"
+        )
+        raise ValueError(msg)
     # In the Frobenius norm the error is sqrt(2) times larger (N >= 1): compare with tol/sqrt 2.
     tol_spec = tol_f / math.sqrt(2.0) if which == "fro" else tol_f
     # upper end of the search: first N >= |phi| whose Lagrange bound is below tol_spec (with a
