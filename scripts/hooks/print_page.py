@@ -16,7 +16,7 @@ by its ``fix_internal_links``) with the function below:
 And after the plugin has written the page, links that it made to names documented nowhere
 on this site (``TypeError``, ``bool`` in the API reference's tables, which the API pages
 show as plain text) are shown as plain text there too, so no link in the print page is
-dead.
+dead or wrong; and folded solutions and proofs are opened, so that they print.
 """
 
 from __future__ import annotations
@@ -35,8 +35,19 @@ ANCHOR_RE = re.compile(r'<(h[1-6]|sup|li|div|figure)\b([^>]*?\sid=")([^"]*)"', r
 
 
 def update_anchor_ids(page_html: str, page_key: str) -> str:
-    """Prefix the ids of linkable elements with the page key, in one linear pass."""
-    return ANCHOR_RE.sub(lambda m: f'<{m[1]}{m[2]}{page_key}-{m[3]}"', page_html)
+    """Prefix the ids of linkable elements with the page key, in one linear pass.
+
+    The API reference's headings (``rodrigues.inverse.log``) are unique across the site, so
+    they keep their own id too, on an empty element before the heading: print-site resolves
+    cross-references to an id that exists as it is, and otherwise by a fuzzy match over a
+    set, which picked a chapter (``#inverse``) for ``log`` in some builds and not others.
+    """
+
+    def prefix(m: re.Match[str]) -> str:
+        alias = f'<span id="{m[3]}"></span>' if m[3].startswith("rodrigues.") else ""
+        return f'{alias}<{m[1]}{m[2]}{page_key}-{m[3]}"'
+
+    return ANCHOR_RE.sub(prefix, page_html)
 
 
 def on_config(config: Any) -> Any:
@@ -67,6 +78,18 @@ def on_post_build(config: Any) -> None:
         return
     text = path.read_text(encoding="utf-8")
     ids = set(ID_RE.findall(text))
-    fixed = AUTOREF_RE.sub(lambda m: m[0] if m[1] in ids else m[2], text)
+
+    def unwrap(m: re.Match[str]) -> str:
+        # Names not documented here (Python's and numpy's) are plain text on the API pages;
+        # print-site links them by a fuzzy match to whatever id contains them ("int" ->
+        # "#print-page-toc"), so they are shown as plain text in the print page too.
+        name = re.sub(r"<[^>]+>", "", m[2]).strip().removesuffix("()")
+        target = m[1].rsplit(".", 1)[-1]
+        documented = "rodrigues." in m[1] and (name == target or name.endswith("." + target))
+        return m[0] if m[1] in ids and documented else m[2]
+
+    fixed = AUTOREF_RE.sub(unwrap, text)
+    # Solutions and proofs fold on screen; on paper they are shown.
+    fixed = re.sub(r"<details(?![^>]*\bopen\b)", "<details open", fixed)
     if fixed != text:
         path.write_text(fixed, encoding="utf-8")
