@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy.spatial.transform import Rotation
@@ -104,7 +104,12 @@ def test_exp_batched_matches_single_and_scipy(w: np.ndarray) -> None:
     assert r.shape == (*w.shape, 3)
     flat = w.reshape(-1, 3)
     singles = np.array([exp(v) for v in flat]).reshape(r.shape)
-    assert np.array_equal(r, singles)
+    # Identical bits wherever the entries are normal numbers; below 2^-1022 (subnormal
+    # entries, from components near 1e-308) the two paths may round a few spacings apart.
+    normal = np.abs(r) >= np.finfo(np.float64).tiny
+    assert np.array_equal(r[normal], singles[normal])
+    sub = float(np.finfo(np.float64).smallest_subnormal)
+    assert (np.abs(r - singles)[~normal] <= 4 * sub).all()
     scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None, None]
     theirs = Rotation.from_rotvec(flat).as_matrix().reshape(r.shape)
     assert (np.abs(r - theirs) <= 8 * EPS * scale).all()
@@ -232,6 +237,7 @@ def test_rotate_shapes_that_do_not_broadcast() -> None:
 
 
 @given(batches, vectors)
+@example(np.array([[0.0, 1.0, 1.0]]), np.full(3, 2.22507386e-313))  # subnormal v, found once
 def test_rotate_equals_matrix_times_vector(w: np.ndarray, v: np.ndarray) -> None:
     got = rotate(w, v)
     assert got.shape == w.shape
@@ -241,8 +247,11 @@ def test_rotate_equals_matrix_times_vector(w: np.ndarray, v: np.ndarray) -> None
     # lengths are preserved (compared after scaling by max |v|: np.linalg.norm squares the
     # components, which underflow for |v| below about 1e-154)
     k = 1.0 / max(float(np.abs(v).max()), 1e-300)
+    # subnormal components carry an absolute rounding error of half their spacing, 2^-1075,
+    # which no relative tolerance covers (v ~ 1e-313 has only ~12 significant digits)
+    tiny = 4 * k * float(np.finfo(np.float64).smallest_subnormal)
     assert np.allclose(
-        np.linalg.norm(got * k, axis=-1), np.linalg.norm(v * k), rtol=8 * EPS * 20, atol=0
+        np.linalg.norm(got * k, axis=-1), np.linalg.norm(v * k), rtol=8 * EPS * 20, atol=tiny
     )
 
 

@@ -707,7 +707,9 @@ def test_rounding_error_model(phi: Any, terms: Any, eps: Any) -> None:
     assert arr is not None
     assert np.isfinite(arr).all()
     assert np.all(np.asarray(result) >= 0), "a negative rounding error"
-    e = EPS64 if eps is None else eps
+    # by default the model uses the epsilon of phi's dtype (float32 in, float32 eps)
+    default = EPS32 if np.asarray(result).dtype == np.float32 else EPS64
+    e = default if eps is None else eps
     for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
         if abs(x) > 30 or int(terms) == 0:
             continue
