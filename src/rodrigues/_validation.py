@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "as_integer",
     "as_real_array",
     "as_terms",
     "describe",
@@ -153,17 +154,23 @@ def _dim_name(d: int) -> str:
     return {-1: "k", -2: "n"}.get(d, str(d))
 
 
-def as_terms(terms: Any, name: str = "terms") -> int:
-    """Check a number of series terms: a non-negative Python or numpy integer."""
-    if isinstance(terms, (bool, np.bool_)):
-        msg = f"{name} must be a non-negative integer; got {terms!r}"
+def as_integer(value: Any, name: str, *, minimum: int) -> int:
+    """Check an integer argument: a Python or numpy integer (not a bool) >= ``minimum``."""
+    want = "a non-negative integer" if minimum == 0 else f"an integer >= {minimum}"
+    if isinstance(value, (bool, np.bool_)):
+        msg = f"{name} must be {want}; got {value!r}"
         raise TypeError(msg)
     try:
-        value = operator.index(terms)
+        number = operator.index(value)
     except TypeError as exc:
-        msg = f"{name} must be a non-negative integer; got {describe(terms)}"
+        msg = f"{name} must be {want}; got {describe(value)}"
         raise TypeError(msg) from exc
-    if value < 0:
-        msg = f"{name} must be a non-negative integer; got {value}"
+    if number < minimum:
+        msg = f"{name} must be {want}; got {number}"
         raise ValueError(msg)
-    return value
+    return number
+
+
+def as_terms(terms: Any, name: str = "terms") -> int:
+    """Check a number of series terms: a non-negative Python or numpy integer."""
+    return as_integer(terms, name, minimum=0)

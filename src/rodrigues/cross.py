@@ -10,13 +10,12 @@ once to the input's dtype.
 
 from __future__ import annotations
 
-import operator
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from rodrigues._validation import as_real_array, describe
+from rodrigues._validation import as_integer, as_real_array, describe
 
 __all__ = ["axis_angle", "hat", "power_coefficients", "vee"]
 
@@ -291,17 +290,7 @@ def power_coefficients(k: int) -> tuple[int, int]:
     >>> [power_coefficients(k) for k in range(1, 7)]
     [(1, 0), (0, 1), (-1, 0), (0, -1), (1, 0), (0, 1)]
     """
-    if isinstance(k, (bool, np.bool_)):
-        msg = f"k must be an integer >= 1; got {k!r}"
-        raise TypeError(msg)
-    try:
-        n = operator.index(k)
-    except TypeError as exc:
-        msg = f"k must be an integer >= 1; got {describe(k)}"
-        raise TypeError(msg) from exc
-    if n < 1:
-        msg = f"k must be an integer >= 1; got {n}"
-        raise ValueError(msg)
+    n = as_integer(k, "k", minimum=1)
     if n % 2 == 1:
         return (1 if n % 4 == 1 else -1), 0
     return 0, (1 if n % 4 == 2 else -1)
