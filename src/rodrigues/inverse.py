@@ -166,7 +166,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     ValueError: R must be a rotation (det R = +1); got det R = -1
     """
     if atol is None and type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
-        single = _log_single(R.ravel().tolist())
+        single = _log_single(R)
         if single is not None:
             return single
     r = as_real_array(R, "R", trailing=(3, 3))
@@ -177,7 +177,6 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     out = np.empty((n, 3), dtype=r.dtype)
     size = min(n, _BLOCK)
     scratch = np.empty((12, size))
-    wide = np.empty((size, 3, 3), dtype=_WIDE)
     wide_scratch = np.empty((7, size), dtype=_WIDE)
     with np.errstate(invalid="ignore", divide="ignore"):
         for start in range(0, n, _BLOCK):
@@ -187,9 +186,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
             rb = flat[start:stop].astype(np.float64, copy=False)
             _check_rotation_block(rb, scratch[:, :m], tol, start, shape)
             # The logarithm itself in extended precision (see _WIDE), rounded once into out.
-            rw = wide[:m]
-            rw[...] = rb
-            _log_block(rw, wide_scratch[:, :m], out[start:stop])
+            _log_block(rb, wide_scratch[:, :m], out[start:stop], scratch[:6, :m])
     return out.reshape((*shape, 3))
 
 
@@ -229,6 +226,7 @@ def _check_rotation_block(
         np.add(out, tmp, out=out)
         if diag:
             np.subtract(out, 1.0, out=out)
+    # |R^T R - I| stays in buf[:6] for the sign test of _log_near_pi.
     np.abs(g, out=g)
     worst = float(g.max())
     if not worst <= tol:
@@ -262,24 +260,30 @@ def _check_rotation_block(
 
 
 def _log_block(
-    r: NDArray[np.floating[Any]], buf: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]]
+    r: NDArray[np.floating[Any]],
+    buf: NDArray[np.floating[Any]],
+    out: NDArray[np.floating[Any]],
+    gram: NDArray[np.float64],
 ) -> None:
-    """out = the principal rotation vectors of an (m, 3, 3) block of rotations.
+    """out = the principal rotation vectors of an (m, 3, 3) block of ``float64`` rotations.
 
-    Evaluated in the dtype of ``r`` and ``buf`` (``_WIDE`` from [`log()`][rodrigues.inverse.log]), each component
-    rounded once, on the way into ``out``.
+    Evaluated in the dtype of ``buf`` (``_WIDE`` from [`log()`][rodrigues.inverse.log]): the
+    entries of ``r`` are widened as the ufuncs read them (no widened copy of the block), and
+    each component is rounded once, on the way into ``out``. ``gram`` holds the six $|R^T R - I|$ entries of
+    each matrix (from _check_rotation_block), which bound how far R is from a rotation.
     """
     a0, a1, a2, t, sn, phi, f = buf[:7]
+    wide = buf.dtype
     # a = vee(R - R^T) = 2 sin(phi) n.
-    np.subtract(r[:, 2, 1], r[:, 1, 2], out=a0)
-    np.subtract(r[:, 0, 2], r[:, 2, 0], out=a1)
-    np.subtract(r[:, 1, 0], r[:, 0, 1], out=a2)
+    np.subtract(r[:, 2, 1], r[:, 1, 2], out=a0, dtype=wide)
+    np.subtract(r[:, 0, 2], r[:, 2, 0], out=a1, dtype=wide)
+    np.subtract(r[:, 1, 0], r[:, 0, 1], out=a2, dtype=wide)
     # t = tr R - 1 = 2 cos(phi), as 2 + sum (R_ii - 1): each R_ii - 1 is exact (Sterbenz) for
     # R_ii >= 1/2, so the trace's rounding is that of 1 - cos(phi), not of 3.
-    np.subtract(r[:, 0, 0], 1.0, out=t)
-    np.subtract(r[:, 1, 1], 1.0, out=f)
+    np.subtract(r[:, 0, 0], 1.0, out=t, dtype=wide)
+    np.subtract(r[:, 1, 1], 1.0, out=f, dtype=wide)
     np.add(t, f, out=t)
-    np.subtract(r[:, 2, 2], 1.0, out=f)
+    np.subtract(r[:, 2, 2], 1.0, out=f, dtype=wide)
     np.add(t, f, out=t)
     np.add(t, 2.0, out=t)
     np.multiply(a0, a0, out=sn)
@@ -300,7 +304,9 @@ def _log_block(
     np.multiply(a2, f, out=out[:, 2])
     near = np.flatnonzero(t < 2.0 * _NEAR_PI_COS)
     if near.size:
-        out[near] = _log_near_pi(r[near], phi[near], t[near])
+        out[near] = _log_near_pi(
+            r[near], (a0[near], a1[near], a2[near]), phi[near], t[near], gram[:, near].max(axis=0)
+        )
 
 
 def _small_angle_factor(
@@ -320,40 +326,55 @@ def _small_angle_factor(
 
 
 def _log_near_pi(
-    r: NDArray[np.floating[Any]], phi: NDArray[np.floating[Any]], t: NDArray[np.floating[Any]]
+    r: NDArray[np.floating[Any]],
+    a: tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]], NDArray[np.floating[Any]]],
+    phi: NDArray[np.floating[Any]],
+    t: NDArray[np.floating[Any]],
+    worst: NDArray[np.float64],
 ) -> NDArray[np.floating[Any]]:
-    """Rotation vectors for cos(phi) < -1/2 from the symmetric part (eq:log-near-pi)."""
-    cos = 0.5 * t
-    # 1 - cos(phi) = (3 - tr R)/2 = (2 - t)/2: no cancellation, it is at least 3/2 here.
-    omc = 0.5 * (2.0 - t)
-    sym = 0.5 * (r + np.swapaxes(r, -1, -2))
-    diag = np.einsum("...ii->...i", sym)
-    diag -= cos[:, None]
-    # The largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no cancellation.
-    k = np.argmax(diag, axis=-1)
-    rows = np.arange(r.shape[0])
-    col = sym[rows, :, k]
-    dk = diag[rows, k]
-    n = col / np.sqrt(dk * omc)[:, None]
+    """Rotation vectors for cos(phi) < -1/2 from the symmetric part (eq:log-near-pi).
+
+    ``a`` holds the components of vee(R - R^T), ``t`` = tr R - 1 and ``worst`` the
+    largest |R^T R - I| entry of each matrix. Written row-wise (no (m, 3, 3) temporaries),
+    in the order of operations of _log_single, which returns the same bits.
+    """
+    wide = t.dtype
+    a0, a1, a2 = a
+    # Twice the diagonal of (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T, and twice its other
+    # entries: the factors 2 are exact and cancel in n below, so they are never applied.
+    d0 = 2.0 * r[:, 0, 0] - t
+    d1 = 2.0 * r[:, 1, 1] - t
+    d2 = 2.0 * r[:, 2, 2] - t
+    s01 = np.add(r[:, 0, 1], r[:, 1, 0], dtype=wide)
+    s02 = np.add(r[:, 0, 2], r[:, 2, 0], dtype=wide)
+    s12 = np.add(r[:, 1, 2], r[:, 2, 1], dtype=wide)
+    # The column k of the largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no
+    # cancellation (the first of equal ones, as argmax).
+    k0 = (d0 >= d1) & (d0 >= d2)
+    k1 = ~k0 & (d1 >= d2)
+    c0 = np.where(k0, d0, np.where(k1, s01, s02))
+    c1 = np.where(k0, s01, np.where(k1, d1, s12))
+    c2 = np.where(k0, s02, np.where(k1, s12, d2))
+    # 2 (1 - cos phi) = 2 - t: no cancellation, it is at least 3 here.
+    scale = np.sqrt(np.where(k0, d0, np.where(k1, d1, d2)) * (2.0 - t))
+    n0 = c0 / scale
+    n1 = c1 / scale
+    n2 = c2 / scale
     # The sign: n . a >= 0 with a = vee(R - R^T) = 2 sin(phi) n. When n . a is within what the
     # non-orthogonality E = R^T R - I of R could move it (|vee(RE - (RE)^T)|/2 <= 3 sqrt(3)
     # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
     # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
-    a = np.stack(
-        [r[:, 2, 1] - r[:, 1, 2], r[:, 0, 2] - r[:, 2, 0], r[:, 1, 0] - r[:, 0, 1]], axis=-1
-    )
-    dot = np.einsum("...i,...i->...", n, a)
-    # E only sets the threshold below: float64 is enough (and r's entries are float64 values).
-    rd = r.astype(np.float64, copy=False)
-    e = np.einsum("...ki,...kj->...ij", rd, rd) - np.eye(3)
-    bound = 8.0 * (np.abs(e).max(axis=(-2, -1)) + 4.0 * _EPS)
+    dot = n0 * a0 + n1 * a1 + n2 * a2
+    bound = 8.0 * (worst + 4.0 * _EPS)
     sign = np.where(dot < 0, -1.0, 1.0)
     # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest rotation, so
     # its sign is the convention +1 without the exact computation.
-    symmetric = ~a.any(axis=-1)
+    symmetric = (a0 == 0) & (a1 == 0) & (a2 == 0)
     for i in np.flatnonzero((np.abs(dot) <= bound) & ~symmetric):
-        sign[i] = _nearest_skew_sign(r[i], n[i])
-    result: NDArray[np.floating[Any]] = n * (phi * sign)[:, None]
+        n = np.array([n0[i], n1[i], n2[i]], dtype=np.float64)
+        sign[i] = _nearest_skew_sign(r[i], n)
+    f = phi * sign
+    result: NDArray[np.floating[Any]] = np.stack([f * n0, f * n1, f * n2], axis=-1)
     return result
 
 
@@ -382,30 +403,36 @@ def _nearest_skew_sign(r: NDArray[np.float64], n: NDArray[np.float64]) -> float:
 
 
 _ATOL64 = math.sqrt(float(np.finfo(np.float64).eps))
+_NEAR_PI_BOUND = 8.0 * (_ATOL64 + 4.0 * _EPS)
 _ASIN_REVERSED = _ASIN_COEFFS[-2::-1]
 
 
-def _log_single(v: list[float]) -> NDArray[np.float64] | None:
+def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
     """log of one float64 rotation (checked in Python floats, computed in long double scalars).
 
     The operations of _log_block in the same order, so the result is the batched one to the
     last bit; None to fall back to the checked path (which raises the right error).
     """
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = v
-    # One test for NaN and infinities (a finite sum that overflows is no rotation either);
-    # anything refused here goes through the checked path, which raises the right error.
-    if not math.isfinite(r00 + r01 + r02 + r10 + r11 + r12 + r20 + r21 + r22):
-        return None
-    # Orthogonality of the columns, and the determinant's sign.
-    worst = max(
-        abs(r00 * r00 + r10 * r10 + r20 * r20 - 1.0),
-        abs(r01 * r01 + r11 * r11 + r21 * r21 - 1.0),
-        abs(r02 * r02 + r12 * r12 + r22 * r22 - 1.0),
-        abs(r00 * r01 + r10 * r11 + r20 * r21),
-        abs(r00 * r02 + r10 * r12 + r20 * r22),
-        abs(r01 * r02 + r11 * r12 + r21 * r22),
-    )
-    if not worst <= _ATOL64:
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = R.ravel().tolist()
+    # Orthogonality of the columns (each entry of R^T R - I within atol), then the sign of the
+    # determinant. A NaN or an infinity anywhere makes a column's norm NaN or infinite and fails
+    # the comparison; whatever is refused here goes through the checked path, which raises the
+    # right error.
+    g00 = r00 * r00 + r10 * r10 + r20 * r20 - 1.0
+    g11 = r01 * r01 + r11 * r11 + r21 * r21 - 1.0
+    g22 = r02 * r02 + r12 * r12 + r22 * r22 - 1.0
+    g01 = r00 * r01 + r10 * r11 + r20 * r21
+    g02 = r00 * r02 + r10 * r12 + r20 * r22
+    g12 = r01 * r02 + r11 * r12 + r21 * r22
+    tol = _ATOL64
+    if not (
+        -tol <= g00 <= tol
+        and -tol <= g11 <= tol
+        and -tol <= g22 <= tol
+        and -tol <= g01 <= tol
+        and -tol <= g02 <= tol
+        and -tol <= g12 <= tol
+    ):
         return None
     det = (
         r00 * (r11 * r22 - r21 * r12)
@@ -415,8 +442,9 @@ def _log_single(v: list[float]) -> NDArray[np.float64] | None:
     if not det > 0.5:
         return None
     # The logarithm in long double scalars, as _log_block does it in long double arrays.
-    wide = np.array(v, dtype=_WIDE)
-    q00, q01, q02, q10, q11, q12, q20, q21, q22 = wide
+    # (A tuple of long double scalars: unpacking it is faster than unpacking the array.)
+    q = tuple(R.astype(_WIDE).flat)
+    q00, q01, q02, q10, q11, q12, q20, q21, q22 = q
     a0, a1, a2 = q21 - q12, q02 - q20, q10 - q01
     # 2 cos(phi), with the trace's rounding that of 1 - cos(phi) (see _log_block).
     t = ((q00 - 1.0) + (q11 - 1.0) + (q22 - 1.0)) + 2.0
@@ -433,26 +461,30 @@ def _log_single(v: list[float]) -> NDArray[np.float64] | None:
             f = np.arcsin(s) / sn
         else:
             f = np.arctan2(sn, t) / sn
-        return np.array([f * a0, f * a1, f * a2], dtype=np.float64)
+        # float() rounds to nearest, as the cast into out in _log_block.
+        return np.array([float(f * a0), float(f * a1), float(f * a2)])
     phi = np.arctan2(sn, t)
     # Near pi: the axis from the symmetric part, as in _log_near_pi.
-    cos = 0.5 * t
-    omc = 0.5 * (2.0 - t)
-    d = (q00 - cos, q11 - cos, q22 - cos)
-    k = 0 if d[0] >= d[1] and d[0] >= d[2] else (1 if d[1] >= d[2] else 2)
-    rows = (wide[0:3], wide[3:6], wide[6:9])
-    col = [0.5 * (rows[i][k] + rows[k][i]) for i in range(3)]
-    col[k] = d[k]
-    scale = np.sqrt(d[k] * omc)
-    n = [c / scale for c in col]
-    dot = n[0] * a0 + n[1] * a1 + n[2] * a2
-    bound = 8.0 * (worst + 4.0 * _EPS)
-    if abs(dot) <= bound and (a0 or a1 or a2):
-        sign = _nearest_skew_sign(np.array(v).reshape(3, 3), np.array(n, dtype=np.float64))
+    # Twice the quantities of _log_near_pi, the same bits after the division.
+    d0, d1, d2 = 2.0 * q00 - t, 2.0 * q11 - t, 2.0 * q22 - t
+    # Column k of the largest diagonal entry, the first of equal ones (as in _log_near_pi).
+    if d0 >= d1 and d0 >= d2:
+        dk, c0, c1, c2 = d0, d0, q01 + q10, q02 + q20
+    elif d1 >= d2:
+        dk, c0, c1, c2 = d1, q01 + q10, d1, q12 + q21
     else:
-        sign = -1.0 if dot < 0 else 1.0
+        dk, c0, c1, c2 = d2, q02 + q20, q12 + q21, d2
+    scale = np.sqrt(dk * (2.0 - t))
+    n = (c0 / scale, c1 / scale, c2 / scale)
+    dot = n[0] * a0 + n[1] * a1 + n[2] * a2
+    sign = -1.0 if dot < 0 else 1.0
+    # The bound of _log_near_pi is at most 8 (atol + 4 eps): only a smaller |dot| needs it.
+    if abs(dot) <= _NEAR_PI_BOUND and (a0 or a1 or a2):
+        worst = max(abs(g00), abs(g11), abs(g22), abs(g01), abs(g02), abs(g12))
+        if abs(dot) <= 8.0 * (worst + 4.0 * _EPS):
+            sign = _nearest_skew_sign(R, np.array(n, dtype=np.float64))
     f = phi * sign
-    return np.array([f * n[0], f * n[1], f * n[2]], dtype=np.float64)
+    return np.array([float(f * n[0]), float(f * n[1]), float(f * n[2])])
 
 
 def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
