@@ -77,6 +77,31 @@ def test_log_accuracy_against_mpmath(name: str) -> None:
     assert np.array_equal(np.array([log(m) for m in r]).reshape(-1, 3), log(r)), name
 
 
+FLOAT64_LOG_BOUND_EPS = {
+    "zero": 0.0,
+    "tiny": 1.0,
+    "small": 1.1,
+    "moderate": 1.6,
+    "near-pi": 1.0,
+    "pi": 1.0,
+}
+
+
+@pytest.mark.parametrize("name", list(regimes()))
+def test_log_where_longdouble_is_float64(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The code path of platforms whose long double is float64 (MSVC, Apple arm64), forced here:
+    # the same formulas in float64, with the trace summed as 2 + sum(R_ii - 1).
+    from rodrigues import inverse
+
+    monkeypatch.setattr(inverse, "_WIDE", np.float64)
+    monkeypatch.setattr(inverse, "_WIDE_IS_WIDER", False)
+    r = exp_reference(regimes()[name])
+    batched = log(r)
+    single = np.array([log(m) for m in r]).reshape(-1, 3)
+    assert log_error_eps(batched, r).max() <= FLOAT64_LOG_BOUND_EPS[name], name
+    assert np.array_equal(single, batched), name
+
+
 @pytest.mark.parametrize("name", list(regimes()))
 def test_exp_of_log_round_trip(name: str) -> None:
     r = exp(regimes()[name])

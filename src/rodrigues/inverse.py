@@ -54,11 +54,13 @@ _NEAR_PI_COS = -0.5
 # double is float64 itself (MSVC, Apple arm64) the same code runs in float64; on aarch64 Linux
 # it is IEEE quadruple precision, done in software: more accurate again, and much slower.
 _WIDE = np.longdouble
+_WIDE_IS_WIDER = np.finfo(_WIDE).nmant > np.finfo(np.float64).nmant
 
-# Matrices per block of the batched kernel: the float64 scratch rows and the long double copy
-# of the block (144 bytes a matrix) stay in the L2 cache, and the temporary memory stays
-# below the size of the output for batches of 4096 and more (measured: 8192 is no faster).
-_BLOCK = 4096
+# Matrices per block of the batched kernel: its float64 scratch rows and long double scratch
+# rows (208 bytes a matrix, 1.7 MB) stay in the 2 MB L2 cache, and the temporaries of a batch
+# of 10^5 matrices stay below the size of its output (measured: 4096 is about 10% slower,
+# 16384 no faster, 32768 slower).
+_BLOCK = 8192
 
 
 def _default_atol(dtype: np.dtype[Any]) -> float:
@@ -115,8 +117,9 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     small correction, correct to half a rounding error, it never divides by a tiny or
     underflowed norm (tiny angles, down to the subnormals, come out to rounding), and it does
     not use the trace, whose rounding is large relative to $1 - \cos\phi$ at small angles.
-    The trace itself is summed as $2 + \sum_i (R_{ii} - 1)$, exact differences for
-    $R_{ii} \ge 1/2$.
+    (Where ``longdouble`` is ``float64`` itself, the trace is summed as
+    $2 + \sum_i (R_{ii} - 1)$, exact differences for $R_{ii} \ge 1/2$, so that its rounding
+    is that of $1 - \cos\phi$.)
 
     All of this is evaluated in ``numpy.longdouble`` (64-bit significand on x86-64 Linux), and
     each component of $\boldsymbol\omega$ is rounded to ``float64`` once: the skew part,
@@ -146,10 +149,11 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     angles, within $10^{-12}$ of $\pi$ and at the float nearest $\pi$ (with 80-bit
     ``longdouble``).
 
-    A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (about 15
-    microseconds, the same result as the batched path); batches are evaluated in blocks
-    with preallocated buffers, at about half the time of SciPy's
-    ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices (``scripts/bench.py``).
+    A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (about 5
+    microseconds, the same result as the batched path to the last bit); batches are
+    evaluated in blocks of 8192 with preallocated buffers, at about a third of the time of
+    SciPy's ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices
+    (``scripts/bench.py``).
 
     Examples
     --------
@@ -278,14 +282,21 @@ def _log_block(
     np.subtract(r[:, 2, 1], r[:, 1, 2], out=a0, dtype=wide)
     np.subtract(r[:, 0, 2], r[:, 2, 0], out=a1, dtype=wide)
     np.subtract(r[:, 1, 0], r[:, 0, 1], out=a2, dtype=wide)
-    # t = tr R - 1 = 2 cos(phi), as 2 + sum (R_ii - 1): each R_ii - 1 is exact (Sterbenz) for
-    # R_ii >= 1/2, so the trace's rounding is that of 1 - cos(phi), not of 3.
-    np.subtract(r[:, 0, 0], 1.0, out=t, dtype=wide)
-    np.subtract(r[:, 1, 1], 1.0, out=f, dtype=wide)
-    np.add(t, f, out=t)
-    np.subtract(r[:, 2, 2], 1.0, out=f, dtype=wide)
-    np.add(t, f, out=t)
-    np.add(t, 2.0, out=t)
+    # t = tr R - 1 = 2 cos(phi). In long double the three float64 diagonal entries add up with
+    # errors of order 2^-64; where long double is float64 itself, t is summed as
+    # 2 + sum (R_ii - 1) instead: each R_ii - 1 is exact (Sterbenz) for R_ii >= 1/2, so the
+    # trace's rounding is then that of 1 - cos(phi), not of 3.
+    if _WIDE_IS_WIDER:
+        np.add(r[:, 0, 0], r[:, 1, 1], out=t, dtype=wide)
+        np.add(t, r[:, 2, 2], out=t)
+        np.subtract(t, 1.0, out=t)
+    else:
+        np.subtract(r[:, 0, 0], 1.0, out=t, dtype=wide)
+        np.subtract(r[:, 1, 1], 1.0, out=f, dtype=wide)
+        np.add(t, f, out=t)
+        np.subtract(r[:, 2, 2], 1.0, out=f, dtype=wide)
+        np.add(t, f, out=t)
+        np.add(t, 2.0, out=t)
     np.multiply(a0, a0, out=sn)
     np.multiply(a1, a1, out=f)
     np.add(sn, f, out=sn)
@@ -369,10 +380,10 @@ def _log_near_pi(
     sign = np.where(dot < 0, -1.0, 1.0)
     # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest rotation, so
     # its sign is the convention +1 without the exact computation.
-    symmetric = (a0 == 0) & (a1 == 0) & (a2 == 0)
-    for i in np.flatnonzero((np.abs(dot) <= bound) & ~symmetric):
-        n = np.array([n0[i], n1[i], n2[i]], dtype=np.float64)
-        sign[i] = _nearest_skew_sign(r[i], n)
+    for i in np.flatnonzero(np.abs(dot) <= bound):
+        if a0[i] or a1[i] or a2[i]:
+            n = np.array([n0[i], n1[i], n2[i]], dtype=np.float64)
+            sign[i] = _nearest_skew_sign(r[i], n)
     f = phi * sign
     result: NDArray[np.floating[Any]] = np.stack([f * n0, f * n1, f * n2], axis=-1)
     return result
@@ -446,8 +457,12 @@ def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
     q = tuple(R.astype(_WIDE).flat)
     q00, q01, q02, q10, q11, q12, q20, q21, q22 = q
     a0, a1, a2 = q21 - q12, q02 - q20, q10 - q01
-    # 2 cos(phi), with the trace's rounding that of 1 - cos(phi) (see _log_block).
-    t = ((q00 - 1.0) + (q11 - 1.0) + (q22 - 1.0)) + 2.0
+    # 2 cos(phi), summed as in _log_block.
+    t = (
+        ((q00 + q11) + q22) - 1.0
+        if _WIDE_IS_WIDER
+        else ((q00 - 1.0) + (q11 - 1.0) + (q22 - 1.0)) + 2.0
+    )
     # No underflow or overflow: long double's exponent range is far wider than float64's.
     sn = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
     if t >= 2.0 * _NEAR_PI_COS:
