@@ -111,7 +111,10 @@ def test_exp_of_log_round_trip(name: str) -> None:
     # pi the components of omega lie in [2, 4), where float64's spacing is 2 eps, so an
     # error of one unit in the last place of log's result (log is within about 0.55 of one
     # there) moves R by up to about 2 eps before exp's own rounding and R's: even the
-    # correctly rounded log and exp give 1.5 eps on the same samples. Kept: 3 eps.
+    # correctly rounded log and exp give 1.5 eps on the same samples. A log of the rotation
+    # nearest to R (projected to first order in long double) with this exp still gives 1.5,
+    # 2.1 and 2.06 on the bench's samples, and 1.0-1.5 only with a correctly rounded exp:
+    # both functions would have to be nearly correctly rounded. Kept: 3 eps.
     assert np.abs(back - r).max() <= 3 * EPS
 
 
