@@ -15,13 +15,14 @@ export UV_LINK_MODE := copy
 # Compile bytecode at install: every later python process (tests, mkdocs) starts faster.
 export UV_COMPILE_BYTECODE := 1
 
-.PHONY: help env serve build test pdf bench browser rehearse clean
+.PHONY: help env serve build test pdf weight bench browser rehearse clean
 
 help:
 	@echo "make serve   build figures + site, serve with live reload at http://127.0.0.1:8000"
 	@echo "make test    install what the tests need and run the whole test suite"
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the print version of the whole site as site/rodrigues.pdf"
+	@echo "make weight  build the site, then measure what Chromium downloads for each page"
 	@echo "make bench   benchmark the library against scipy"
 	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
 
@@ -61,6 +62,10 @@ test: env browser
 
 pdf: build
 	$(RUN) python scripts/print_pdf.py site
+
+# Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip.
+weight: build browser
+	$(RUN) python scripts/page_weight.py site
 
 rehearse: env browser
 	$(RUN) pytest tests/test_mike_rehearsal.py

@@ -16,6 +16,7 @@ import json
 import logging
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -194,6 +195,98 @@ def test_shared_math_text_layouts_change_no_byte(monkeypatch: pytest.MonkeyPatch
     monkeypatch.setattr(mathtext.MathTextParser, "_parse_cached", style._ORIGINAL["_parse_cached"])
     alone = style.svg_bytes(render("cancellation")[0])
     assert shared == alone
+
+
+NUMBER_RE = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)")
+#: Attributes whose numbers compact_svg rounds; every other attribute must be unchanged.
+ROUNDED = {"d", "x", "y", "width", "height", "transform"}
+
+
+def numbers(text: str) -> list[float]:
+    return [float(n) for n in NUMBER_RE.findall(text)]
+
+
+def effective_styles(root: ET.Element) -> list[str | None]:
+    """The style each ``<use>`` draws with: its own, else its parent group's."""
+    found: list[str | None] = []
+    for parent in root.iter():
+        for child in parent:
+            if child.tag.endswith("}use"):
+                found.append(child.get("style") or parent.get("style"))
+    return found
+
+
+@pytest.mark.parametrize("name", ["cancellation", "terms-heatmap", "geometry-3d"])
+def test_compact_svg_draws_the_same(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Same elements, same attributes, every coordinate within half of 0.01 pt of
+    matplotlib's, and each marker drawn in the style it had (moved to its group or not)."""
+    from scripts.figures import style
+    from scripts.figures.build import render
+
+    compact_svg = style.compact_svg
+    # matplotlib's own SVG (a second savefig of the same figure may lay it out anew, so
+    # both versions are made from one).
+    monkeypatch.setattr(style, "compact_svg", lambda svg: svg)
+    raw = style.svg_bytes(render(name)[0])
+    compact = compact_svg(raw)
+    assert len(compact) < 0.95 * len(raw), (len(compact), len(raw))
+
+    before, after = ET.fromstring(raw), ET.fromstring(compact)
+    old, new = list(before.iter()), list(after.iter())
+    assert [e.tag for e in old] == [e.tag for e in new]
+    for a, b in zip(old, new, strict=True):
+        assert (a.text or "").strip() == (b.text or "").strip(), a.tag
+        moved = {"style"} if a.tag.endswith("}g") or a.tag.endswith("}use") else set()
+        keys = set(a.attrib) | set(b.attrib)
+        for key in keys - ROUNDED - moved:
+            assert a.get(key) == b.get(key), (a.tag, key)
+        for key in keys & ROUNDED:
+            x, y = a.get(key) or "", b.get(key) or ""
+            # The same commands and words (translate, scale, pt), in the same order ...
+            assert re.sub(NUMBER_RE, "#", x).replace(" ", "") == re.sub(NUMBER_RE, "#", y).replace(
+                " ", ""
+            ), (a.tag, key)
+            # ... and the same numbers, rounded to two decimals.
+            xs, ys = numbers(x), numbers(y)
+            assert len(xs) == len(ys), (a.tag, key)
+            assert all(abs(p - q) <= 0.005 + 1e-9 for p, q in zip(xs, ys, strict=True)), (
+                a.tag,
+                key,
+            )
+    assert effective_styles(before) == effective_styles(after)
+    if name == "cancellation":  # one marker style per data series, written once
+        assert compact.count(b"<use") == raw.count(b"<use")
+        assert compact.count(b'style="fill: #d55e00; stroke: #d55e00"') < 5
+
+
+def test_built_figures_are_compacted(built: Path) -> None:
+    for name in NAMES:
+        text = (built / f"{name}.svg").read_text()
+        paths = " ".join(re.findall(r' d="([^"]*)"', text))
+        assert paths, name
+        assert not re.search(r"\d\.\d{3}", paths), f"{name}: coordinates not rounded"
+        assert not re.search(r"\n[ \t]+<", text), f"{name}: indentation left"
+
+
+def test_compact_svg_moves_only_inherited_marker_styles() -> None:
+    from scripts.figures.style import compact_svg
+
+    def group(style: str) -> bytes:
+        uses = "".join(
+            f'  <use xlink:href="#m" x="{i}.123456" y="1" style="{style}"/>\n' for i in range(3)
+        )
+        return f'<g clip-path="url(#c)">\n{uses}</g>'.encode()
+
+    moved = compact_svg(group("fill: #0072b2; stroke: #0072b2; stroke-width: 0.8"))
+    assert moved.startswith(b'<g clip-path="url(#c)" style="fill: #0072b2; stroke: #0072b2;')
+    assert moved.count(b"style=") == 1
+    assert b'x="0.12"' in moved
+    # Opacity on a group would blend overlapping markers as one: it stays on each marker.
+    kept = compact_svg(group("fill: #0072b2; opacity: 0.5"))
+    assert kept.count(b'style="fill: #0072b2; opacity: 0.5"') == 3
+    # Markers in different styles are left alone too.
+    mixed = group("fill: red").replace(b"fill: red", b"fill: blue", 1)
+    assert compact_svg(mixed).count(b"style=") == 3
 
 
 def test_render_refuses_unknown_names() -> None:

@@ -18,14 +18,26 @@ KaTeX HTML, so that pages carry no math JavaScript at all.
 KaTeX runs in one persistent node process per build (``scripts/katex_server.js``): each page
 sends all its math in one request. The KaTeX stylesheet and fonts and the iframe-worker shim
 (for offline search) are copied from ``node_modules`` into the site as generated files.
+
+Rendered formulas are kept between builds in ``.cache/katex/renders.json``
+(``RODRIGUES_KATEX_CACHE`` moves the folder): a formula is looked up by its TeX, exactly as sent
+to KaTeX (``\tag`` and resolved ``\eqref`` included), and its display flag, in a cache
+stamped with a hash of KaTeX itself (its ``package.json`` and ``dist/katex.js``) and of
+``scripts/katex_server.js`` (the options and macros); a different stamp empties the cache. Node
+is started only when some formula is not in the cache, so a rebuild with unchanged math
+(``mkdocs serve`` after an edit of prose) does not start it at all. Formulas KaTeX rejects are
+never cached (the warning comes back on every build). After the build the cache is rewritten,
+only when it changed, with the formulas this build used and no others.
 """
 
 from __future__ import annotations
 
 import ast
+import hashlib
 import html
 import json
 import logging
+import os
 import re
 import subprocess
 from dataclasses import dataclass, field
@@ -46,6 +58,11 @@ NODE_MODULES = ROOT / "node_modules"
 SERVER = ROOT / "scripts" / "katex_server.js"
 
 KATEX_DIST = NODE_MODULES / "katex" / "dist"
+#: The folder of the cache of rendered formulas; RODRIGUES_KATEX_CACHE moves it (tests do).
+CACHE_DIR = Path(os.environ.get("RODRIGUES_KATEX_CACHE") or ROOT / ".cache" / "katex")
+CACHE_FILE = "renders.json"
+#: Bumped when the layout of the cache file changes.
+CACHE_FORMAT = 1
 KATEX_CSS = "assets/katex/katex.min.css"
 SHIM = "assets/javascripts/iframe-worker-shim.js"
 
@@ -85,9 +102,91 @@ class State:
     equations: dict[str, Equation] = field(default_factory=dict)
     implementations: dict[str, list[Implementation]] = field(default_factory=dict)
     renderer: Renderer | None = None
+    cache: RenderCache | None = None
 
 
 STATE = State()
+
+
+def katex_stamp(root: Path = ROOT) -> str:
+    """A hash of everything besides the TeX that KaTeX's output depends on.
+
+    KaTeX's code and version (``node_modules/katex``) and the server script, which holds the
+    rendering options and the site's macros.
+    """
+    katex = root / "node_modules" / "katex"
+    if not katex.is_dir():
+        msg = "node_modules/katex is missing: run `npm ci` (the README's commands do)"
+        raise RuntimeError(msg)
+    digest = hashlib.sha256(f"format {CACHE_FORMAT}\0".encode())
+    for path in (
+        katex / "package.json",
+        katex / "dist" / "katex.js",
+        root / "scripts" / SERVER.name,
+    ):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+class RenderCache:
+    """Rendered formulas from earlier builds, by display flag and TeX, for one stamp."""
+
+    def __init__(self, folder: Path, stamp: str) -> None:
+        self.path = folder / CACHE_FILE
+        self.stamp = stamp
+        self.loaded: dict[str, str] = {}
+        try:
+            data = json.loads(self.path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            data = None
+        if isinstance(data, dict) and data.get("stamp") == stamp:
+            entries = data.get("renders")
+            if isinstance(entries, dict):
+                self.loaded = {k: v for k, v in entries.items() if isinstance(v, str)}
+        #: What this build used or rendered: what the cache file will hold afterwards.
+        self.used: dict[str, str] = {}
+        self.hits = 0
+        self.misses = 0
+
+    @staticmethod
+    def key(tex: str, display: bool) -> str:
+        return ("display:" if display else "inline:") + tex
+
+    def get(self, tex: str, display: bool) -> str | None:
+        key = self.key(tex, display)
+        found = self.used.get(key)
+        if found is None:
+            found = self.loaded.get(key)
+        if found is None:
+            self.misses += 1
+            return None
+        self.hits += 1
+        self.used[key] = found
+        return found
+
+    def put(self, tex: str, display: bool, rendered: str) -> None:
+        self.used[self.key(tex, display)] = rendered
+
+    def save(self) -> bool:
+        """Write the formulas this build used, if they differ from the file's; True if written."""
+        if self.used == self.loaded:
+            return False
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        text = json.dumps(
+            {"stamp": self.stamp, "renders": self.used},
+            ensure_ascii=False,
+            sort_keys=True,
+            separators=(",", ":"),
+        )
+        # Written aside and renamed: a build reading the cache meanwhile sees old or new.
+        scratch = self.path.with_name(f"{CACHE_FILE}.{os.getpid()}.tmp")
+        try:
+            scratch.write_text(text, encoding="utf-8")
+            os.replace(scratch, self.path)
+        except BaseException:
+            scratch.unlink(missing_ok=True)
+            raise
+        return True
 
 
 class Renderer:
@@ -128,6 +227,9 @@ class Renderer:
                 self.proc.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 self.proc.kill()
+                self.proc.wait()
+        if self.proc.stdout is not None:
+            self.proc.stdout.close()
 
 
 def _renderer() -> Renderer:
@@ -136,10 +238,36 @@ def _renderer() -> Renderer:
     return STATE.renderer
 
 
+def _cache() -> RenderCache:
+    if STATE.cache is None:
+        STATE.cache = RenderCache(CACHE_DIR, katex_stamp())
+    return STATE.cache
+
+
+def render(items: list[tuple[str, bool]]) -> list[dict[str, str]]:
+    """KaTeX's answer for each (TeX, display) item: from the cache, else from node."""
+    cache = _cache()
+    results: list[dict[str, str] | None] = []
+    missing: list[int] = []
+    for i, (tex, display) in enumerate(items):
+        cached = cache.get(tex, display)
+        results.append(None if cached is None else {"html": cached})
+        if cached is None:
+            missing.append(i)
+    if missing:
+        fresh = _renderer().render([items[i] for i in missing])
+        for i, result in zip(missing, fresh, strict=True):
+            results[i] = result
+            if "html" in result:
+                cache.put(*items[i], result["html"])
+    return [r for r in results if r is not None]
+
+
 def _close() -> None:
     if STATE.renderer is not None:
         STATE.renderer.close()
         STATE.renderer = None
+    STATE.cache = None
 
 
 def anchor(label: str) -> str:
@@ -313,7 +441,7 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
 
     text = DISPLAY_RE.sub(collect_display, html_text)
     text = INLINE_RE.sub(collect_inline, text)
-    results = _renderer().render(items)
+    results = render(items)
 
     rendered: list[str] = []
     for (tex, _), result in zip(items, results, strict=True):
@@ -430,6 +558,15 @@ def _excerpt(tex: str) -> str:
 
 
 def on_post_build(config: Any) -> None:
+    cache = STATE.cache
+    if cache is not None:
+        written = cache.save()
+        log.debug(
+            "KaTeX: %d formulas from the cache, %d rendered%s",
+            cache.hits,
+            cache.misses,
+            f"; cache written to {cache.path}" if written else "",
+        )
     _close()
 
 
