@@ -86,3 +86,83 @@
     window.addEventListener("load", settle);
   }
 })();
+
+// Accessible names and keyboard access for parts of Material's own markup, set again after
+// every instant navigation (document$) and, for the table wrappers, on every resize:
+// * the search overlay is role=dialog without a name: it gets one;
+// * a table too wide for the screen scrolls inside Material's wrapper, which a keyboard
+//   cannot reach: while it scrolls it is focusable (tabindex=0), with a role and a name;
+// * the copy button of every code block sits in a <nav>, so each code block adds a nameless
+//   navigation landmark: it is only a button's container, so it loses the landmark role.
+(function () {
+  "use strict";
+
+  function labelSearch() {
+    const dialog = document.querySelector(".md-search[role=dialog]");
+    if (dialog && !dialog.hasAttribute("aria-label") && !dialog.hasAttribute("aria-labelledby")) {
+      dialog.setAttribute("aria-label", "Search this site");
+    }
+  }
+
+  function tableName(wrap) {
+    const table = wrap.querySelector("table");
+    const caption = table ? table.querySelector("caption") : null;
+    if (caption && caption.textContent.trim()) {
+      return "Table: " + caption.textContent.trim() + " (scrolls sideways)";
+    }
+    const before = wrap.previousElementSibling;
+    const title = before ? before.querySelector(".doc-section-title") : null;
+    if (title && title.textContent.trim()) {
+      return title.textContent.trim().replace(/:$/, "") + " table (scrolls sideways)";
+    }
+    return "Table (scrolls sideways)";
+  }
+
+  function focusableWrappers() {
+    document.querySelectorAll(".md-typeset__scrollwrap").forEach(function (wrap) {
+      const scrolls = wrap.scrollWidth > wrap.clientWidth + 1;
+      if (scrolls && !wrap.hasAttribute("tabindex")) {
+        wrap.setAttribute("tabindex", "0");
+        wrap.setAttribute("role", "group");
+        wrap.setAttribute("aria-label", tableName(wrap));
+        wrap.setAttribute("data-rodrigues-scroll", "");
+      } else if (!scrolls && wrap.hasAttribute("data-rodrigues-scroll")) {
+        ["tabindex", "role", "aria-label", "data-rodrigues-scroll"].forEach(function (name) {
+          wrap.removeAttribute(name);
+        });
+      }
+    });
+  }
+
+  function codeToolbars() {
+    document.querySelectorAll("nav.md-code__nav").forEach(function (nav) {
+      if (!nav.hasAttribute("role")) {
+        nav.setAttribute("role", "none");
+      }
+    });
+  }
+
+  function apply() {
+    labelSearch();
+    focusableWrappers();
+    codeToolbars();
+  }
+
+  function applySoon() {
+    apply();
+    // Material wraps tables and adds the copy buttons in its own document$ subscribers,
+    // which may finish after this one: look again once they have.
+    window.setTimeout(apply, 0);
+  }
+
+  let resizing = 0;
+  window.addEventListener("resize", function () {
+    window.clearTimeout(resizing);
+    resizing = window.setTimeout(focusableWrappers, 150);
+  });
+  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
+    window.document$.subscribe(applySoon);
+  } else {
+    window.addEventListener("load", applySoon);
+  }
+})();

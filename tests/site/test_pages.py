@@ -12,30 +12,14 @@ from typing import Any
 import pytest
 
 #: axe-core rules that fire on Material's own chrome or styling, not on what our pages say.
-#: Each is allowed only on nodes inside the theme regions named here (conftest's
-#: THEME_REGIONS), so the same rule firing anywhere else still fails.
-THEME_RULES: dict[str, tuple[str, tuple[str, ...]]] = {
-    "aria-dialog-name": (
-        "Material's search overlay is role=dialog without an accessible name",
-        (".md-search",),
-    ),
-    "color-contrast": (
-        (
-            "Material's palettes: code highlighting (comments and doctest output #717171 on "
-            "#f5f5f5, 4.47:1 light; numbers #e6695b on #272a35, 4.44:1 dark) and the slate "
-            "link colour #5488e8 on inline-code background #272a35 (4.12:1)"
-        ),
-        (".highlight", ".md-footer", ".md-typeset a"),
-    ),
-    "link-in-text-block": (
-        "Material marks links in running text by colour alone (underline on hover only)",
-        (".md-typeset a",),
-    ),
-    "scrollable-region-focusable": (
-        "Material wraps wide tables in a scroll box that is not focusable",
-        (".md-typeset__scrollwrap",),
-    ),
-}
+#: Each would be allowed only on nodes inside the theme regions named with it (conftest's
+#: THEME_REGIONS), so the same rule firing anywhere else still fails. None is needed now:
+#: docs/stylesheets/extra.css gives code highlighting, links set in code and the footer at
+#: least 4.5:1 contrast in both palettes and underlines links in running text, and
+#: docs/javascripts/equations.js names the search dialog and makes a table wrapper that
+#: scrolls focusable (aria-dialog-name, color-contrast, link-in-text-block and
+#: scrollable-region-focusable were allowed here before). Add an entry only with its reason.
+THEME_RULES: dict[str, tuple[str, tuple[str, ...]]] = {}
 SERIOUS = {"serious", "critical"}
 
 
