@@ -65,13 +65,13 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Rotation vectors $\boldsymbol\omega = \phi\,\mathbf n$ (axis times angle in radians),
         any leading batch shape; angles of any size, not only $\phi \le \pi$.
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3, 3)
+    numpy.ndarray of shape (..., 3, 3)
         The rotation matrices
         $R = I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
         \frac{1 - \cos\phi}{\phi^2}[\boldsymbol\omega]_\times^2$, in ``float64`` (``float32``
@@ -386,16 +386,16 @@ def rotate(omega: ArrayLike, v: ArrayLike) -> NDArray[np.floating[Any]]:
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Rotation vectors $\boldsymbol\omega = \phi\,\mathbf n$.
-    v : array_like, shape (..., 3)
+    v : array_like of shape (..., 3)
         Vectors to rotate. The leading shapes of ``omega`` and ``v`` broadcast against each
         other: one rotation applied to many vectors, many rotations to one vector, or
         pairwise.
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3)
+    numpy.ndarray of shape (..., 3)
         $\mathbf v' = \mathbf v\cos\phi + (\mathbf n \times \mathbf v)\sin\phi +
         \mathbf n(\mathbf n \cdot \mathbf v)(1 - \cos\phi)$, with the broadcast leading shape,
         in ``float64`` (``float32`` when both inputs are ``float32``).

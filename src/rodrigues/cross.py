@@ -30,12 +30,12 @@ def hat(omega: ArrayLike) -> NDArray[np.floating[Any]]:
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Vectors $\boldsymbol\omega = (\omega_1, \omega_2, \omega_3)$; any leading batch shape.
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3, 3)
+    numpy.ndarray of shape (..., 3, 3)
         The skew-symmetric matrices
         $\begin{pmatrix} 0 & -\omega_3 & \omega_2 \\ \omega_3 & 0 & -\omega_1 \\
         -\omega_2 & \omega_1 & 0 \end{pmatrix}$, in the dtype of ``omega`` (``float64`` for
@@ -83,7 +83,7 @@ def vee(K: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     Parameters
     ----------
-    K : array_like, shape (..., 3, 3)
+    K : array_like of shape (..., 3, 3)
         Skew-symmetric matrices, any leading batch shape.
     atol : float, optional
         Largest accepted $\max_{ij} |K_{ij} + K_{ji}|$ (an absolute tolerance). By default
@@ -93,7 +93,7 @@ def vee(K: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3)
+    numpy.ndarray of shape (..., 3)
         $\boldsymbol\omega$ with $\omega_1 = (K_{32} - K_{23})/2$, $\omega_2 = (K_{13} -
         K_{31})/2$, $\omega_3 = (K_{21} - K_{12})/2$ (averaging the two copies of each
         entry, which is the nearest skew matrix's vector); exact when ``K`` is exactly skew.
@@ -206,16 +206,16 @@ def axis_angle(omega: ArrayLike) -> tuple[NDArray[np.floating[Any]], NDArray[np.
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Rotation vectors, any leading batch shape.
 
     Returns
     -------
-    axis : numpy.ndarray, shape (..., 3)
+    axis : numpy.ndarray of shape (..., 3)
         The unit vectors $\mathbf n = \boldsymbol\omega / \|\boldsymbol\omega\|$. For
         $\boldsymbol\omega = \mathbf 0$ the axis is undetermined and, by convention, is
         $\mathbf e_3 = (0, 0, 1)$.
-    angle : numpy.ndarray, shape (...)
+    angle : numpy.ndarray of shape (...)
         The angles $\phi = \|\boldsymbol\omega\| \ge 0$.
 
     Raises

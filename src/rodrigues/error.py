@@ -6,11 +6,8 @@ exponential series, $E_N(\phi) = e^{\phi[\mathbf n]_\times} - S_N(\phi[\mathbf n
 the same function of the matrix, $r_N(\phi[\mathbf n]_\times)$, with
 $r_N(z) = e^z - \sum_{k<N} z^k/k!$ the remainder of the scalar series; its eigenvalues are
 $r_N(0)$ and $r_N(\pm i\phi)$, with orthonormal eigenvectors. For $N \ge 1$, $r_N(0) = 0$ and
-$|r_N(-i\phi)| = |r_N(i\phi)|$, hence
-
-$\|E_N\|_2 = |r_N(i\phi)|, \qquad \|E_N\|_F = \sqrt{2}\,|r_N(i\phi)|,$
-
-independently of the axis, \eqref{eq:truncation-error} and \eqref{eq:frobenius-error}.
+$|r_N(-i\phi)| = |r_N(i\phi)|$, hence $\|E_N\|_2 = |r_N(i\phi)|$ and
+$\|E_N\|_F = \sqrt{2}\,|r_N(i\phi)|$, independently of the axis, \eqref{eq:truncation-error} and \eqref{eq:frobenius-error}.
 For $N = 0$, $E_0 = e^{\phi[\mathbf n]_\times}$ is itself a rotation: $\|E_0\|_2 = 1$ and
 $\|E_0\|_F = \sqrt 3$.
 
@@ -509,8 +506,10 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     Notes
     -----
     This is \eqref{eq:terms-needed}, computed from the exact errors of
-    [`truncation_error()`][rodrigues.error.truncation_error], not from the bound \eqref{eq:lagrange-bound} (which would
-    overestimate $N$ by one or two for small angles and by more for large ones). For
+    [`truncation_error()`][rodrigues.error.truncation_error], not from the bound \eqref{eq:lagrange-bound} (the smallest
+    $N \ge |\phi|$ with $|\phi|^N/N! \le$ ``tol`` can ask for one term more: measured over
+    800 angles in $(0.01, 100]$ and tolerances from $10^{-3}$ to $10^{-30}$, it is $N^*$ or
+    $N^* + 1$). For
     $N \ge |\phi|$ the error decreases with $N$ (checked on a grid of 20001 angles in
     $(0, 100]$ and $N \le 260$), so this is the smallest $N$ with
     error $\le$ ``tol``, and ``error(N) <= tol < error(N - 1)``. It is stated "from which

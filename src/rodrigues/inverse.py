@@ -74,7 +74,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     Parameters
     ----------
-    R : array_like, shape (..., 3, 3)
+    R : array_like of shape (..., 3, 3)
         Rotation matrices, any leading batch shape.
     atol : float, optional
         Largest accepted $\max_{ij} |(R^T R - I)_{ij}|$ ($\det R > 0$ is required as well,
@@ -86,7 +86,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3)
+    numpy.ndarray of shape (..., 3)
         $\boldsymbol\omega = \phi\,\mathbf n$ with $0 \le \phi \le \pi$. For $\phi < \pi$ it is
         unique. At exactly $\phi = \pi$ both $\pm\pi\mathbf n$ are logarithms, and when $R$
         does not tell them apart (its skew part is zero) the one whose largest-magnitude
@@ -507,12 +507,12 @@ def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
 
     Parameters
     ----------
-    M : array_like, shape (..., 3, 3)
+    M : array_like of shape (..., 3, 3)
         Matrices, typically rotations spoiled by rounding, measurement or interpolation.
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3, 3)
+    numpy.ndarray of shape (..., 3, 3)
         $Q = U \operatorname{diag}(1, 1, \det(UV^T))\, V^T$ from the singular value
         decomposition $M = U \Sigma V^T$: orthogonal with $\det Q = +1$ to rounding. For
         $\det M > 0$ this is the orthogonal factor of the polar decomposition $M = QH$.

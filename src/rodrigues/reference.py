@@ -116,7 +116,7 @@ def exp_reference(omega: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Rotation vectors, read exactly.
     dps : int
         Working precision in significant decimal digits (at least 20).
@@ -125,7 +125,7 @@ def exp_reference(omega: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3, 3)
+    numpy.ndarray of shape (..., 3, 3)
         $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
         \frac{2\sin^2(\phi/2)}{\phi^2}[\boldsymbol\omega]_\times^2$ with
         $\phi = \|\boldsymbol\omega\|$ (and $I$ at $\boldsymbol\omega = 0$), correctly
@@ -204,7 +204,7 @@ def log_reference(R: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> ND
 
     Parameters
     ----------
-    R : array_like, shape (..., 3, 3)
+    R : array_like of shape (..., 3, 3)
         Rotation matrices, read exactly. A ``float64`` matrix is at best a rotation to
         within rounding; see Returns for what is computed.
     dps : int
@@ -214,7 +214,7 @@ def log_reference(R: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> ND
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3)
+    numpy.ndarray of shape (..., 3)
         The principal logarithm $\boldsymbol\omega = \phi\mathbf n$, $0 \le \phi \le \pi$, of
         the rotation $Q$ nearest to $R$: the orthogonal factor of the polar decomposition
         $R = QH$, which is the rotation closest to $R$ in the Frobenius norm (and in every
@@ -234,7 +234,7 @@ def log_reference(R: ArrayLike, dps: int = 60, *, as_mpmath: bool = False) -> ND
     Notes
     -----
     $Q$ comes from Newton's iteration $Q \leftarrow (\gamma Q + (\gamma Q)^{-T})/2$,
-    $\gamma = |\det Q|^{-1/3}$, run to the working precision [1]_. Then, on $Q$:
+    $\gamma = |\det Q|^{-1/3}$, run to the working precision [1]. Then, on $Q$:
     $\cos\phi = (\operatorname{tr} Q - 1)/2$ and
     $\sin\phi = \|\operatorname{vee}(Q - Q^T)\|/2$, $\phi = \operatorname{atan2}(\sin\phi,
     \cos\phi)$ (\eqref{eq:log-angle}); for $\phi \le \pi/2$,
@@ -303,7 +303,7 @@ def expm_series_reference(
 
     Parameters
     ----------
-    A : array_like, shape (..., n, n)
+    A : array_like of shape (..., n, n)
         Square matrices, read exactly.
     terms : int
         $N \ge 0$, the number of terms kept, as in [`rodrigues.series.expm_series()`][rodrigues.series.expm_series].
@@ -314,7 +314,7 @@ def expm_series_reference(
 
     Returns
     -------
-    numpy.ndarray, shape (..., n, n)
+    numpy.ndarray of shape (..., n, n)
         $S_N(A)$, correctly rounded to ``float64``: what
         [`rodrigues.series.expm_series()`][rodrigues.series.expm_series] would return without rounding errors. The
         difference between the two is the rounding error of the ``float64`` summation,

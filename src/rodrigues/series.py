@@ -128,7 +128,7 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
 
     Parameters
     ----------
-    A : array_like, shape (..., n, n)
+    A : array_like of shape (..., n, n)
         Square matrices of any size $n$, any leading batch shape.
     terms : int
         $N \ge 0$, the number of terms kept: the powers $k = 0, \dots, N - 1$.
@@ -136,7 +136,7 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
 
     Returns
     -------
-    numpy.ndarray, shape (..., n, n)
+    numpy.ndarray of shape (..., n, n)
         $S_N(A)$ in the dtype of ``A`` (``float64`` for integer input).
 
     Raises
@@ -170,8 +170,8 @@ def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
     $\|A\|^{k}/k!$ at $k \approx \|A\|$) and then cancel, the result keeps an absolute error
     of about $\varepsilon \max_k \|A\|^k / k!$ however many terms are added. This is the
     behaviour \eqref{eq:rounding-model} describes and the reason Moler and Van Loan list the
-    plain Taylor series among the "dubious" ways [1]_; production codes scale the matrix
-    first [2]_ [3]_. Each term costs one $n \times n$ product, so the cost is
+    plain Taylor series among the "dubious" ways [1]; production codes scale the matrix
+    first [2], [3]. Each term costs one $n \times n$ product, so the cost is
     $O(N n^3)$ per matrix.
 
     References
@@ -375,7 +375,7 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
 
     Parameters
     ----------
-    omega : array_like, shape (..., 3)
+    omega : array_like of shape (..., 3)
         Rotation vectors $\boldsymbol\omega = \phi\mathbf n$, any leading batch shape.
     terms : int
         $N \ge 0$, the number of terms of the exponential series kept (see
@@ -384,7 +384,7 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
 
     Returns
     -------
-    numpy.ndarray, shape (..., 3, 3)
+    numpy.ndarray of shape (..., 3, 3)
         The matrices, in the dtype of ``omega`` (``float64`` for integers).
 
     Raises
@@ -502,7 +502,7 @@ def euler_partial_sums(phi: ArrayLike, terms: int) -> _ComplexArray:
 
     Returns
     -------
-    numpy.ndarray, shape ``phi.shape + (N + 1,)``
+    numpy.ndarray of shape phi.shape + (N + 1,)
         Entry ``[..., m]`` is $S_m = \sum_{k<m} (i\phi)^k/k!$, so entry 0 is 0, entry 1 is 1
         and entry ``N`` is ``euler_series(phi, N)``. ``complex128`` for ``float64`` (and
         integer) input, ``complex64`` for ``float32``.
