@@ -10,6 +10,7 @@ from __future__ import annotations
 import gzip
 import importlib.util
 import os
+import subprocess
 import sys
 from pathlib import Path
 from types import ModuleType
@@ -33,6 +34,18 @@ PAGE = """<!doctype html>
 </body></html>
 """
 APP = """setTimeout(() => fetch("data/index.json").then((r) => r.json()), 100);\n"""
+
+
+def run_tool(*args: str) -> subprocess.CompletedProcess[str]:
+    """The script in its own process: Playwright's sync API cannot start inside a test
+    session whose browser fixture (tests/site) already runs an event loop in this thread."""
+    return subprocess.run(
+        [sys.executable, str(SCRIPT), *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -65,12 +78,11 @@ def site(tmp_path: Path) -> Path:
     return tmp_path
 
 
-def test_counts_exactly_what_the_page_loads(
-    tool: ModuleType, site: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_counts_exactly_what_the_page_loads(site: Path) -> None:
     loaded = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
-    assert tool.main([str(site), "--page", "index.html", "--detail", "index.html"]) == 0
-    out = capsys.readouterr().out
+    done = run_tool(str(site), "--page", "index.html", "--detail", "index.html")
+    assert done.returncode == 0, done.stderr
+    out = done.stdout
     rows = {
         line.split()[0]: line.split()
         for line in out.split("index.html: ")[-1].splitlines()[1:]
@@ -86,14 +98,13 @@ def test_counts_exactly_what_the_page_loads(
     assert f"{total / 1e6:.3f}" in out.split("\n\n")[1]
 
 
-def test_max_mb_fails_on_a_heavy_page_unless_excepted(
-    tool: ModuleType, site: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    assert tool.main([str(site), "--max-mb", "0.001", "--except", "other.html"]) == 1
-    err = capsys.readouterr().err
-    assert "index.html" in err
-    assert "other.html" not in err
-    assert tool.main([str(site), "--max-mb", "1"]) == 0
+def test_max_mb_fails_on_a_heavy_page_unless_excepted(site: Path) -> None:
+    done = run_tool(str(site), "--max-mb", "0.001", "--except", "other.html")
+    assert done.returncode == 1, done.stderr
+    assert "index.html" in done.stderr
+    assert "other.html" not in done.stderr
+    done = run_tool(str(site), "--max-mb", "1")
+    assert done.returncode == 0, done.stderr
 
 
 def test_refuses_a_folder_that_is_not_a_site(
