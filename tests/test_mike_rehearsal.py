@@ -28,7 +28,6 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -39,22 +38,13 @@ from urllib.parse import urlsplit
 
 import pytest
 
+from helpers import BIN, CHROMIUM_ARGS, chromium_executable
+
 pytestmark = [pytest.mark.slow, pytest.mark.browser]
 
 log = logging.getLogger(__name__)
 
 ROOT = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 OLD, NEW = "0.1.0", "0.2.0"
 #: The equation a citation points at, and the page that holds it (see docs/cite.md).
 EQUATION_PAGE, EQUATION_ID = "rodrigues-formula.html", "eq-rodrigues"
@@ -241,7 +231,7 @@ class Chromium:
     def _start(self) -> Any:
         from playwright.sync_api import sync_playwright
 
-        executable = CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
+        executable = chromium_executable()
         if executable is None:
             pytest.fail("Chromium is not at /usr/bin/chromium nor on PATH: run `make browser`")
         self.manager = sync_playwright()

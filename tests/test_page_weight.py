@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import gzip
 import importlib.util
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -17,9 +16,10 @@ from types import ModuleType
 
 import pytest
 
+from helpers import CHROMIUM
+
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "page_weight.py"
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 
 pytestmark = pytest.mark.skipif(not Path(CHROMIUM).is_file(), reason="no Chromium")
 

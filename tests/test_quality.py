@@ -6,29 +6,17 @@ reads exactly like running the tool by hand. The tools come from the project's l
 
 from __future__ import annotations
 
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+from helpers import tool
+
 ROOT = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
 
 CODE = ["src", "scripts", "tests"]
 PROSE = ["docs", "README.md", "CONTRIBUTING.md", "src"]
-
-
-def tool(name: str) -> str:
-    """The tool's executable in this environment (next to the running Python), else PATH."""
-    local = BIN / name
-    if local.is_file():
-        return str(local)
-    found = shutil.which(name)
-    if found is None:
-        pytest.fail(f"{name} is not installed: run `uv sync --locked` (the lint group has it)")
-    return found
 
 
 def run(args: list[str]) -> None:

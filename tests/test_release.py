@@ -34,24 +34,14 @@ from pathlib import Path
 import pytest
 import yaml
 
+from helpers import BIN, tool
+
 ROOT = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
 WORKFLOWS = ROOT / ".github" / "workflows"
 PACKAGE = ROOT / "src" / "rodrigues"
 
 # `uses: owner/repo[/path]@<40 hex digits>` (local actions `./...` need no pin).
 PINNED_RE = re.compile(r"^[\w.-]+/[\w.-]+(/[\w./-]+)?@[0-9a-f]{40}$")
-
-
-def tool(name: str) -> str:
-    """An executable of this environment (next to the running Python), else from PATH."""
-    local = BIN / name
-    if local.is_file():
-        return str(local)
-    found = shutil.which(name)
-    if found is None:
-        pytest.fail(f"{name} is not installed: run `uv sync --locked`")
-    return found
 
 
 def uv() -> str:

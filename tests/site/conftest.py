@@ -24,7 +24,6 @@ from __future__ import annotations
 import functools
 import http.server
 import os
-import shutil
 import socket
 import subprocess
 import sys
@@ -40,18 +39,10 @@ from typing import Any
 import pytest
 import yaml
 
+from helpers import CHROMIUM, CHROMIUM_ARGS, chromium_executable
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
-CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 PREFERRED_PORT = 8000
 #: Pages made by plugins, not from docs/*.md.
 PRINT_PAGE = "print_page.html"
@@ -520,7 +511,7 @@ def server(site_dir: Path) -> Iterator[Server]:
 
 @pytest.fixture(scope="session")
 def playwright_instance() -> Iterator[Any]:
-    if not Path(CHROMIUM).is_file() and shutil.which("chromium") is None:
+    if chromium_executable() is None:
         pytest.fail(f"no Chromium at {CHROMIUM}: run `make browser`", pytrace=False)
     from playwright.sync_api import sync_playwright
 
@@ -530,7 +521,7 @@ def playwright_instance() -> Iterator[Any]:
 
 @pytest.fixture(scope="session")
 def browser(playwright_instance: Any) -> Iterator[Any]:
-    executable = CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
+    executable = chromium_executable()
     instance = playwright_instance.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
     try:
         yield instance

@@ -1,0 +1,47 @@
+"""What several test modules need alike: the tools of this environment and the browser.
+
+Importable as ``helpers`` from every test module and conftest: pyproject.toml's pytest
+``pythonpath`` puts ``tests/`` on ``sys.path``. The scripts in ``scripts/`` keep their own Chromium flags: they run
+on their own, outside pytest.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+#: The executables of the environment running the tests (ruff, mypy, twine, mike, ...).
+BIN = Path(sys.executable).parent
+
+#: Debian's Chromium, unless $CHROMIUM names another.
+CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+#: Flags for a quiet, offline, single-use headless browser.
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+
+def tool(name: str) -> str:
+    """An executable of this environment (next to the running Python), else from PATH."""
+    local = BIN / name
+    if local.is_file():
+        return str(local)
+    found = shutil.which(name)
+    if found is None:
+        pytest.fail(f"{name} is not installed: run `uv sync --locked`")
+    return found
+
+
+def chromium_executable() -> str | None:
+    """The Chromium to launch: $CHROMIUM or /usr/bin/chromium if present, else PATH's."""
+    return CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
