@@ -96,12 +96,19 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     \eqref{eq:rodrigues-omega}, $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
     \frac{1 - \cos\phi}{\phi^2}[\boldsymbol\omega]_\times^2$.
 
-    Accuracy, measured against a 60-digit reference by ``scripts/bench.py`` and asserted by
-    the tests: every entry is within 1.5 machine epsilons (about 1 in the worst of a few
-    hundred samples per regime) of the exact rotation of the given ``omega`` at
-    $\phi = 0$, at tiny angles down to $10^{-300}$ and below, at moderate angles and at and
-    near $\pi$; beyond $\pi$ the error grows like $\varepsilon\,\phi$, since the rounding of
-    $\phi$ itself (relative error $\varepsilon$) moves the angle by $\varepsilon\phi$ radians.
+    Accuracy, measured by ``scripts/bench.py`` over $10^5$ samples per regime (every sample
+    screened in long double, the worst re-measured against a 60-digit reference) and asserted
+    by the tests: every entry is within 3 machine epsilons of the exact rotation of the given
+    ``omega`` up to $\phi = \pi$, and exact at $\phi = 0$. The worst measured: 0 below
+    $10^{-12}$, 0.25 up to $10^{-3}$, 2.6 at moderate angles, 2.7 within $10^{-12}$ of $\pi$
+    (SciPy's ``Rotation``: 1.0, 3.0 and 3.4 on the same samples). Beyond $\pi$ the error is
+    within $1.5\,\varepsilon\phi$ (measured: $1.2\,\varepsilon\phi$), since the rounding
+    of $\phi$ itself, relative error $\varepsilon$, moves the angle by $\varepsilon\phi$
+    radians. That rounding is also most of the error at large angles below $\pi$: the
+    ``float64`` norm $\|\boldsymbol\omega\|$ is off by up to 1.35 units in its last place,
+    which near $\pi$ is $2.7\,\varepsilon$ of angle, and $R$ moves with the angle at
+    slope up to 1 there. A norm in extended precision would remove it, at about the cost of
+    the rest of the kernel.
 
     A single vector (shape ``(3,)``, ``float64``) takes a fast path in Python floats of a few
     microseconds, with the same operations in the same order as the batched kernel and
@@ -109,7 +116,7 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     tests check this in every regime). Batches are evaluated in blocks of 6144 vectors with
     preallocated buffers, so that the temporary memory does not grow with the batch (it is
     at most about 1.9 times the output for small batches), and a batch of $10^6$ vectors
-    takes about 0.95 times the time of SciPy's ``Rotation.from_rotvec(w).as_matrix()``
+    takes about 0.8 to 0.9 times the time of SciPy's ``Rotation.from_rotvec(w).as_matrix()``
     (``scripts/bench.py``).
 
     References

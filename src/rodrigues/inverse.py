@@ -50,7 +50,7 @@ _NEAR_PI_COS = -0.5
 # The logarithm proper is evaluated in numpy's long double, which is the x87 80-bit format
 # (64-bit significand) on x86-64 Linux: its rounding errors, 2^-11 of float64's, leave only
 # the final rounding to float64 and the rounding of R itself (measured by scripts/bench.py:
-# at most about 0.45 eps relative to |omega|, against 1.1 to 1.5 eps in float64). Where long
+# at most about 0.63 eps relative to |omega|, against 1.1 to 1.5 eps in float64). Where long
 # double is float64 itself (MSVC, Apple arm64) the same code runs in float64; on aarch64 Linux
 # it is IEEE quadruple precision, done in software: more accurate again, and much slower.
 _WIDE = np.longdouble
@@ -143,11 +143,20 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     Accuracy, measured by ``scripts/bench.py`` against a 60-digit logarithm of the rotation
     nearest to the given ``float64`` matrix ([`rodrigues.reference.log_reference()`][rodrigues.reference.log_reference]), as
-    the largest componentwise error relative to $\|\boldsymbol\omega\|$ over a few hundred
-    samples per regime: 0 at $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is
-    exactly half the skew part), and at most about 0.45 machine epsilon at small and moderate
-    angles, within $10^{-12}$ of $\pi$ and at the float nearest $\pi$ (with 80-bit
+    the largest componentwise error relative to $\|\boldsymbol\omega\|$ over $10^5$
+    samples per regime (screened in long double, the worst re-measured in mpmath): 0 at
+    $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is exactly half the skew part),
+    0.63 machine epsilon at most between $10^{-12}$ and $10^{-3}$, 0.58 at moderate angles,
+    0.30 within $10^{-12}$ of $\pi$ and 0.11 at the float nearest $\pi$ (with 80-bit
     ``longdouble``).
+
+    The round trip $e^{[\log R]_\times}$ returns $R$ to within 5 machine epsilons
+    (entrywise; the worst measured is 4.5 over $10^5$ rotations per regime computed by
+    [`exp()`][rodrigues.closed_form.exp], and 1.5 below $\phi = 1$). It cannot be exact:
+    such an $R$ is itself up to about $2.7\,\varepsilon$ from a rotation, and near $\pi$ one
+    unit in the last place of $\boldsymbol\omega$ moves $R$ by up to about
+    $2\,\varepsilon$; through correctly rounded log and exp the same matrices come back
+    within $2\,\varepsilon$.
 
     A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (about 5
     microseconds, the same result as the batched path to the last bit); batches are

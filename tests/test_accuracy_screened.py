@@ -1,0 +1,123 @@
+"""The worst errors of exp, log and exp(log R) over 20000 samples per regime.
+
+A few dozen samples find only the typical error, not the worst: over 10^5 samples the largest
+error of exp is about three times the largest of 300. Every sample's error is estimated here
+against an evaluation in long double written independently of the library (the one
+``scripts/bench.py`` screens with), and the samples with the largest estimates are measured
+against the 60-digit mpmath reference; the bounds asserted are what the documentation
+claims, and the measurements also check that the screen agrees with mpmath on them.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+
+from rodrigues import exp, log
+from rodrigues.reference import exp_reference, log_reference
+
+EPS = float(np.finfo(np.float64).eps)
+BENCH = Path(__file__).resolve().parents[1] / "scripts" / "bench.py"
+N = 20_000
+TOP = 20
+
+pytestmark = pytest.mark.skipif(
+    np.finfo(np.longdouble).nmant < 63, reason="the screen needs an 80-bit long double"
+)
+
+
+@pytest.fixture(scope="module")
+def bench() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("bench_under_test", BENCH)
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def samples(regime: str) -> np.ndarray:
+    rng = np.random.default_rng(sum(map(ord, regime)))
+    d = rng.normal(size=(N, 3))
+    u = d / np.linalg.norm(d, axis=1)[:, None]
+    if regime == "moderate":
+        phi = rng.uniform(1e-3, np.pi, N)
+    elif regime == "near-pi":
+        phi = np.pi - 10.0 ** rng.uniform(-16, -3, N)
+    elif regime == "pi":
+        phi = np.full(N, np.pi)
+    else:  # beyond pi
+        phi = rng.uniform(np.pi, 100.0, N)
+    return u * phi[:, None]
+
+
+def worst_measured(estimate: np.ndarray, exact_of: object) -> tuple[float, float]:
+    """(largest mpmath error, largest |estimate - mpmath|) over the TOP largest estimates."""
+    top = np.argsort(-estimate, kind="stable")[:TOP]
+    exact = exact_of(top)  # type: ignore[operator]
+    # The screen may pick the other sign for a matrix whose skew part is below long double's
+    # resolution (about 1e-19; mpmath resolves it): such a sample shows up as an error of
+    # 2 |omega| in the estimate only, and the agreement is judged on the others.
+    sized = estimate[top] < 100
+    return float(exact.max()), float(np.abs(exact - estimate[top])[sized].max())
+
+
+# What the docstrings of exp and log state, measured over 10^5 samples by scripts/bench.py
+# (2.73, 1.19, 0.63 and 4.5 eps there).
+EXP_BOUND = {"moderate": 3.0, "near-pi": 3.0, "pi": 3.0, "beyond-pi": 1.5}
+
+
+@pytest.mark.parametrize("regime", list(EXP_BOUND))
+def test_exp_worst_error(bench: ModuleType, regime: str) -> None:
+    w = samples(regime)
+    r = exp(w)
+    scale = bench.exp_scale(w)
+    estimate = (
+        np.abs(r.astype(np.longdouble) - bench.exp_wide(w)).max(axis=(-2, -1)).astype(float)
+        / scale
+        / EPS
+    )
+
+    def exact(i: np.ndarray) -> np.ndarray:
+        ref = exp_reference(w[i], as_mpmath=True)
+        return np.abs(ref - r[i].astype(object)).astype(float).max(axis=(-2, -1)) / scale[i] / EPS
+
+    measured, gap = worst_measured(estimate, exact)
+    assert measured <= EXP_BOUND[regime], (regime, measured)
+    # The screen is long double: within about 2^-11 eps of mpmath (plus float conversion).
+    assert gap <= 0.01, (regime, gap)
+    # and it finds errors well above what a few dozen samples show
+    assert measured > 0.5, (regime, measured)
+
+
+@pytest.mark.parametrize("regime", ["moderate", "near-pi", "pi"])
+def test_log_worst_error(bench: ModuleType, regime: str) -> None:
+    rr = bench.exp_wide(samples(regime)).astype(np.float64)
+    got = log(rr)
+    ref = bench.log_wide(rr)
+    norm = np.sqrt((ref * ref).sum(axis=-1)).astype(float)
+    estimate = np.abs(got.astype(np.longdouble) - ref).max(axis=-1).astype(float) / norm / EPS
+
+    def exact(i: np.ndarray) -> np.ndarray:
+        ex = log_reference(rr[i], as_mpmath=True)
+        n = np.sqrt((ex * ex).sum(axis=-1).astype(float))
+        return np.abs(ex - got[i].astype(object)).astype(float).max(axis=-1) / n / EPS
+
+    measured, gap = worst_measured(estimate, exact)
+    assert measured <= 1.0, (regime, measured)  # the issue's target
+    assert gap <= 0.01, (regime, gap)
+
+
+@pytest.mark.parametrize("regime", ["moderate", "near-pi", "pi"])
+def test_exp_of_log_worst_round_trip(regime: str) -> None:
+    r = exp(samples(regime))
+    err = np.abs(exp(log(r)) - r).max(axis=(-2, -1)) / EPS
+    # Measured: at most 4.5 over 10^5 samples per regime (scripts/bench.py), where the
+    # correctly rounded log and exp give 2.0 on the same matrices.
+    assert err.max() <= 5.0, (regime, err.max())
