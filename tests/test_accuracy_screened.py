@@ -68,8 +68,8 @@ def worst_measured(estimate: np.ndarray, exact_of: object) -> tuple[float, float
     return float(exact.max()), float(np.abs(exact - estimate[top])[sized].max())
 
 
-# What the docstrings of exp and log state, measured over 10^5 samples by scripts/bench.py
-# (2.73, 1.19, 0.63 and 4.5 eps there).
+# What the docstrings of exp and log state; measured over 10^5 samples per regime by
+# scripts/bench.py: 2.73 and 1.19 eps for exp, 0.63 for log, 3.5 for the round trip.
 EXP_BOUND = {"moderate": 3.0, "near-pi": 3.0, "pi": 3.0, "beyond-pi": 1.5}
 
 
@@ -118,6 +118,7 @@ def test_log_worst_error(bench: ModuleType, regime: str) -> None:
 def test_exp_of_log_worst_round_trip(regime: str) -> None:
     r = exp(samples(regime))
     err = np.abs(exp(log(r)) - r).max(axis=(-2, -1)) / EPS
-    # Measured: at most 4.5 over 10^5 samples per regime (scripts/bench.py), where the
-    # correctly rounded log and exp give 2.0 on the same matrices.
+    # log's docstring: within 5 eps. Measured: 3.5 over 10^5 samples per regime
+    # (scripts/bench.py), 4.5 over 2 x 10^5 in [3.0, 3.1]; correctly rounded log and exp give
+    # 2.0 on the bench's matrices.
     assert err.max() <= 5.0, (regime, err.max())

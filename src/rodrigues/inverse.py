@@ -134,7 +134,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     axis comes from the symmetric part, \eqref{eq:log-near-pi}:
     $\frac{R + R^T}{2} - \cos\phi\, I = (1 - \cos\phi)\,\mathbf n\mathbf n^T$; its column
     $k$ with the largest diagonal entry $d_k = (1 - \cos\phi)\,n_k^2$ gives
-    $\mathbf n = \text{column}_k / \sqrt{d_k\,(1 - \cos\phi)}$ without cancellation (here
+    $\mathbf n = \text{column}_k / \|\text{column}_k\|$ without cancellation (here
     $1 - \cos\phi = (3 - \operatorname{tr}R)/2 \ge 3/2$ and $d_k \ge (1 - \cos\phi)/3$). The sign
     of $\mathbf n$ is the one with $\mathbf n \cdot \mathbf a \ge 0$ ($\sin\phi > 0$), where
     $\mathbf a$ is the skew part of the rotation nearest to $R$ (to first order,
@@ -147,12 +147,13 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     samples per regime (screened in long double, the worst re-measured in mpmath): 0 at
     $\phi = 0$ and at tiny angles (there $\boldsymbol\omega$ is exactly half the skew part),
     0.63 machine epsilon at most between $10^{-12}$ and $10^{-3}$, 0.58 at moderate angles,
-    0.30 within $10^{-12}$ of $\pi$ and 0.11 at the float nearest $\pi$ (with 80-bit
+    0.41 within $10^{-12}$ of $\pi$ and at the float nearest $\pi$ (with 80-bit
     ``longdouble``).
 
     The round trip $e^{[\log R]_\times}$ returns $R$ to within 5 machine epsilons
-    (entrywise; the worst measured is 4.5 over $10^5$ rotations per regime computed by
-    [`exp()`][rodrigues.closed_form.exp], and 1.5 below $\phi = 1$). It cannot be exact:
+    (entrywise, for rotations computed by [`exp()`][rodrigues.closed_form.exp]; the worst
+    measured is 3.5 over the $10^5$ samples per regime of ``scripts/bench.py``, 4.5 over
+    $2 \times 10^5$ per interval of 0.1 rad near $\pi$, and 1.5 below $\phi = 1$). It cannot be exact:
     such an $R$ is itself up to about $2.7\,\varepsilon$ from a rotation, and near $\pi$ one
     unit in the last place of $\boldsymbol\omega$ moves $R$ by up to about
     $2\,\varepsilon$; through correctly rounded log and exp the same matrices come back
@@ -375,8 +376,11 @@ def _log_near_pi(
     c0 = np.where(k0, d0, np.where(k1, s01, s02))
     c1 = np.where(k0, s01, np.where(k1, d1, s12))
     c2 = np.where(k0, s02, np.where(k1, s12, d2))
-    # 2 (1 - cos phi) = 2 - t: no cancellation, it is at least 3 here.
-    scale = np.sqrt(np.where(k0, d0, np.where(k1, d1, d2)) * (2.0 - t))
+    # n is the direction of that column: divided by the column's own norm, n is a unit vector
+    # to long double's rounding even where R is orthogonal only to a few eps (dividing by
+    # sqrt(d_k (1 - cos phi)) instead, equal in exact arithmetic, left |n| off by up to an
+    # eps, which near pi moved exp(log R) by up to 1.25 eps more).
+    scale = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     n0 = c0 / scale
     n1 = c1 / scale
     n2 = c2 / scale
@@ -493,12 +497,12 @@ def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
     d0, d1, d2 = 2.0 * q00 - t, 2.0 * q11 - t, 2.0 * q22 - t
     # Column k of the largest diagonal entry, the first of equal ones (as in _log_near_pi).
     if d0 >= d1 and d0 >= d2:
-        dk, c0, c1, c2 = d0, d0, q01 + q10, q02 + q20
+        c0, c1, c2 = d0, q01 + q10, q02 + q20
     elif d1 >= d2:
-        dk, c0, c1, c2 = d1, q01 + q10, d1, q12 + q21
+        c0, c1, c2 = q01 + q10, d1, q12 + q21
     else:
-        dk, c0, c1, c2 = d2, q02 + q20, q12 + q21, d2
-    scale = np.sqrt(dk * (2.0 - t))
+        c0, c1, c2 = q02 + q20, q12 + q21, d2
+    scale = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     n = (c0 / scale, c1 / scale, c2 / scale)
     dot = n[0] * a0 + n[1] * a1 + n[2] * a2
     sign = -1.0 if dot < 0 else 1.0
