@@ -198,9 +198,9 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
             m = stop - start
             # A no-op for float64 (no copy); float32 blocks are widened one at a time.
             rb = flat[start:stop].astype(np.float64, copy=False)
-            _check_rotation_block(rb, scratch[:, :m], tol, start, shape)
+            worst = _check_rotation_block(rb, scratch[:, :m], tol, start, shape)
             # The logarithm itself in extended precision (see _WIDE), rounded once into out.
-            _log_block(rb, wide_scratch[:, :m], out[start:stop], scratch[:6, :m])
+            _log_block(rb, wide_scratch[:, :m], out[start:stop], scratch[:6, :m], worst)
     return out.reshape((*shape, 3))
 
 
@@ -217,8 +217,11 @@ def _check_rotation_block(
     tol: float,
     start: int,
     shape: tuple[int, ...],
-) -> None:
-    """Raise ValueError unless every matrix of the block is orthogonal with det 1 within tol."""
+) -> float:
+    """Raise ValueError unless every matrix of the block is orthogonal with det 1 within tol.
+
+    Returns the largest $|R^T R - I|$ entry of the block.
+    """
     c0, c1, c2 = r[:, :, 0], r[:, :, 1], r[:, :, 2]
     g, tmp = buf[:6], buf[6]
     # The six distinct entries of R^T R - I (dot products of columns).
@@ -271,6 +274,7 @@ def _check_rotation_block(
             f"{_where(start + i, shape)}"
         )
         raise ValueError(msg)
+    return worst
 
 
 def _log_block(
@@ -278,13 +282,15 @@ def _log_block(
     buf: NDArray[np.floating[Any]],
     out: NDArray[np.floating[Any]],
     gram: NDArray[np.float64],
+    gram_max: float,
 ) -> None:
     """out = the principal rotation vectors of an (m, 3, 3) block of ``float64`` rotations.
 
     Evaluated in the dtype of ``buf`` (``_WIDE`` from [`log()`][rodrigues.inverse.log]): the
     entries of ``r`` are widened as the ufuncs read them (no widened copy of the block), and
     each component is rounded once, on the way into ``out``. ``gram`` holds the six $|R^T R - I|$ entries of
-    each matrix (from _check_rotation_block), which bound how far R is from a rotation.
+    each matrix (from _check_rotation_block), which bound how far R is from a rotation, and
+    ``gram_max`` their largest value in the block.
     """
     a0, a1, a2, t, sn, phi, f = buf[:7]
     wide = buf.dtype
@@ -325,8 +331,14 @@ def _log_block(
     np.multiply(a2, f, out=out[:, 2])
     near = np.flatnonzero(t < 2.0 * _NEAR_PI_COS)
     if near.size:
+        # take() gathers rows several times faster than fancy indexing here.
         out[near] = _log_near_pi(
-            r[near], (a0[near], a1[near], a2[near]), phi[near], t[near], gram[:, near].max(axis=0)
+            r.take(near, axis=0),
+            (a0.take(near), a1.take(near), a2.take(near)),
+            phi.take(near),
+            t.take(near),
+            gram=gram.take(near, axis=1),
+            gram_max=gram_max,
         )
 
 
@@ -351,12 +363,15 @@ def _log_near_pi(
     a: tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]], NDArray[np.floating[Any]]],
     phi: NDArray[np.floating[Any]],
     t: NDArray[np.floating[Any]],
-    worst: NDArray[np.float64],
+    *,
+    gram: NDArray[np.float64],
+    gram_max: float,
 ) -> NDArray[np.floating[Any]]:
     """Rotation vectors for cos(phi) < -1/2 from the symmetric part (eq:log-near-pi).
 
-    ``a`` holds the components of vee(R - R^T), ``t`` = tr R - 1 and ``worst`` the
-    largest |R^T R - I| entry of each matrix. Written row-wise (no (m, 3, 3) temporaries),
+    ``a`` holds the components of vee(R - R^T), ``t`` = tr R - 1, ``gram`` the six
+    |R^T R - I| entries of each matrix and ``gram_max`` the largest of them all (or more).
+    Written row-wise (no (m, 3, 3) temporaries),
     in the order of operations of _log_single, which returns the same bits.
     """
     wide = t.dtype
@@ -389,11 +404,16 @@ def _log_near_pi(
     # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
     # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
     dot = n0 * a0 + n1 * a1 + n2 * a2
-    bound = 8.0 * (worst + 4.0 * _EPS)
     sign = np.where(dot < 0, -1.0, 1.0)
+    # The bound of each matrix, 8 (max |E| + 4 eps), only where |dot| is below the largest it
+    # can be (rare): the maximum over the six entries costs more than the rest of this branch.
+    doubt = np.flatnonzero(np.abs(dot) <= 8.0 * (gram_max + 4.0 * _EPS))
+    if doubt.size:
+        bound = 8.0 * (gram[:, doubt].max(axis=0) + 4.0 * _EPS)
+        doubt = doubt[np.abs(dot[doubt]) <= bound]
     # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest rotation, so
     # its sign is the convention +1 without the exact computation.
-    for i in np.flatnonzero(np.abs(dot) <= bound):
+    for i in doubt:
         if a0[i] or a1[i] or a2[i]:
             n = np.array([n0[i], n1[i], n2[i]], dtype=np.float64)
             sign[i] = _nearest_skew_sign(r[i], n)
