@@ -45,8 +45,7 @@ def regimes() -> dict[str, np.ndarray]:
 # 80-bit format (64-bit significand, x86-64 Linux, where this project's CI runs) the worst
 # cases over 10^5 samples per regime (scripts/bench.py) are 0.63 at small angles, 0.58 at
 # moderate ones, and 0.41 near pi and at the float nearest pi; the bounds keep a little
-# room. Where longdouble is only float64 the same formulas give about 1.0 at small angles and
-# up to 1.5 at moderate ones.
+# room. Where longdouble is only float64 the same formulas reach 2.0 (see below).
 EXTENDED = np.finfo(np.longdouble).nmant >= 63
 LOG_BOUND_EPS = {
     "zero": 0.0,
@@ -77,6 +76,8 @@ def test_log_accuracy_against_mpmath(name: str) -> None:
     assert np.array_equal(np.array([log(m) for m in r]).reshape(-1, 3), log(r)), name
 
 
+# The float64 path's worst cases over 10^5 samples per regime are 1.4 (small), 2.0 (moderate)
+# and 1.3 (near pi), as log's docstring says; these 60 samples reach less.
 FLOAT64_LOG_BOUND_EPS = {
     "zero": 0.0,
     "tiny": 1.0,

@@ -126,9 +126,10 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     the trace, the norm, $\operatorname{atan2}$ (whose ``float64`` version alone is off by up
     to about 1.4 units in the last place) and the products then add errors about $2^{-11}$
     of a ``float64`` rounding, and what is left is the final rounding and the rounding of
-    $R$ itself. In ``float64`` the same formulas were measured at up to 1.1 machine epsilons
-    (1.5 for a single matrix, with ``math`` functions); where ``longdouble`` is ``float64``
-    (Windows, macOS on arm64) about that is what one gets.
+    $R$ itself. Evaluated in ``float64`` the same formulas were measured at up to 2.0 machine
+    epsilons (over $10^5$ samples per regime: 1.4 at small angles, 2.0 at moderate ones, 1.3
+    near $\pi$); where ``longdouble`` is ``float64`` (Windows, macOS on arm64) that is what
+    one gets.
 
     For $\cos\phi < -1/2$, where $\mathbf a$ is small and dominated by rounding near $\pi$, the
     axis comes from the symmetric part, \eqref{eq:log-near-pi}:
