@@ -3,7 +3,8 @@
 Prints one table, measured in one run on this machine:
 
 * throughput of batched exp and log at N = 10^6 (median of interleaved repeats, ns/vector),
-* single-call latency for one vector / one matrix (best of several timeit rounds, us),
+* single-call latency for one vector / one matrix (mean over 100 of them from the batch,
+  best of several timeit rounds, us),
 
   both in CPU time of this process (time.process_time), so that other processes on a shared
   machine inflate them less than wall-clock time would; ours and scipy's alternate, so both
@@ -56,10 +57,19 @@ def interleaved(funcs: dict[str, Callable[[], object]], repeats: int) -> dict[st
     return times
 
 
-def latency(f: Callable[[], object]) -> float:
-    """Best-of-7 mean CPU time of one call, in microseconds."""
-    number = 2000
-    return min(timeit.repeat(f, number=number, repeat=7, timer=time.process_time)) / number * 1e6
+def latency(f: Callable[[Any], object], items: list[Any]) -> float:
+    """Best-of-7 mean CPU time of one call f(item), over a mix of items, in microseconds.
+
+    A mix, because the cost depends on the input: log takes one of three branches by angle.
+    """
+    rounds = max(1, 2000 // len(items))
+
+    def run() -> None:
+        for item in items:
+            f(item)
+
+    best = min(timeit.repeat(run, number=rounds, repeat=7, timer=time.process_time))
+    return best / (rounds * len(items)) * 1e6
 
 
 def peak_extra(f: Callable[[], Any]) -> float:
@@ -229,8 +239,10 @@ def main() -> None:
     rng = np.random.default_rng(1)
     w = rng.normal(size=(n_big, 3))
     r = exp(w)
-    w1 = w[0].copy()
-    r1 = r[0].copy()
+    # 100 single vectors and matrices from the batch: small, moderate and near-pi angles in
+    # the proportions of a normal sample (log's single path has one branch for each).
+    w1 = [v.copy() for v in w[:100]]
+    r1 = [m.copy() for m in r[:100]]
 
     rows: list[tuple[str, str, str, str]] = []
 
@@ -270,16 +282,16 @@ def main() -> None:
         "",
     )
     add(
-        "exp, one (3,) vector (us)",
-        latency(lambda: exp(w1)),
-        latency(lambda: Rotation.from_rotvec(w1).as_matrix()),
+        "exp, one (3,) vector, mean of 100 (us)",
+        latency(exp, w1),
+        latency(lambda v: Rotation.from_rotvec(v).as_matrix(), w1),
         "",
         "{:.2f}",
     )
     add(
-        "log, one (3, 3) matrix (us)",
-        latency(lambda: log(r1)),
-        latency(lambda: Rotation.from_matrix(r1).as_rotvec()),
+        "log, one (3, 3) matrix, mean of 100 (us)",
+        latency(log, r1),
+        latency(lambda m: Rotation.from_matrix(m).as_rotvec(), r1),
         "",
         "{:.2f}",
     )

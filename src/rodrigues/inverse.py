@@ -160,11 +160,11 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     $2\,\varepsilon$; through correctly rounded log and exp the same matrices come back
     within $2\,\varepsilon$.
 
-    A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (about 5
-    microseconds, the same result as the batched path to the last bit); batches are
-    evaluated in blocks of 8192 with preallocated buffers, at about a third of the time of
-    SciPy's ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices
-    (``scripts/bench.py``).
+    A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (4 to 7
+    microseconds by branch and machine load, about a tenth of SciPy's time, and the same
+    result as the batched path to the last bit); batches are evaluated in blocks of 8192
+    with preallocated buffers, at 0.3 to 0.36 of the time of SciPy's
+    ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices (``scripts/bench.py``).
 
     Examples
     --------
@@ -447,6 +447,8 @@ def _nearest_skew_sign(r: NDArray[np.float64], n: NDArray[np.float64]) -> float:
     return -1.0 if dot < 0 else 1.0
 
 
+# A long double zero: adding a float64 to it widens the float64 exactly (see _log_single).
+_WIDE_ZERO = _WIDE(0.0)
 _ATOL64 = math.sqrt(float(np.finfo(np.float64).eps))
 _NEAR_PI_BOUND = 8.0 * (_ATOL64 + 4.0 * _EPS)
 _ASIN_REVERSED = _ASIN_COEFFS[-2::-1]
@@ -486,16 +488,17 @@ def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
     )
     if not det > 0.5:
         return None
-    # The logarithm in long double scalars, as _log_block does it in long double arrays.
-    # (A tuple of long double scalars: unpacking it is faster than unpacking the array.)
-    q = tuple(R.astype(_WIDE).flat)
-    q00, q01, q02, q10, q11, q12, q20, q21, q22 = q
-    a0, a1, a2 = q21 - q12, q02 - q20, q10 - q01
+    # The logarithm in long double scalars, as _log_block does it in long double arrays. An
+    # operation with one long double operand is carried out in long double, so each entry is
+    # widened only where it enters one (by adding it to a long double zero, exactly; several
+    # times faster than constructing long double scalars or converting the array).
+    zero = _WIDE_ZERO
+    a0, a1, a2 = (zero + r21) - r12, (zero + r02) - r20, (zero + r10) - r01
     # 2 cos(phi), summed as in _log_block.
     t = (
-        ((q00 + q11) + q22) - 1.0
+        (((zero + r00) + r11) + r22) - 1.0
         if _WIDE_IS_WIDER
-        else ((q00 - 1.0) + (q11 - 1.0) + (q22 - 1.0)) + 2.0
+        else (((zero + r00) - 1.0) + (r11 - 1.0) + (r22 - 1.0)) + 2.0
     )
     # No underflow or overflow: long double's exponent range is far wider than float64's.
     sn = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
@@ -511,18 +514,18 @@ def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
         else:
             f = np.arctan2(sn, t) / sn
         # float() rounds to nearest, as the cast into out in _log_block.
-        return np.array([float(f * a0), float(f * a1), float(f * a2)])
+        return np.array((float(f * a0), float(f * a1), float(f * a2)))
     phi = np.arctan2(sn, t)
     # Near pi: the axis from the symmetric part, as in _log_near_pi.
     # Twice the quantities of _log_near_pi, the same bits after the division.
-    d0, d1, d2 = 2.0 * q00 - t, 2.0 * q11 - t, 2.0 * q22 - t
+    d0, d1, d2 = 2.0 * r00 - t, 2.0 * r11 - t, 2.0 * r22 - t
     # Column k of the largest diagonal entry, the first of equal ones (as in _log_near_pi).
     if d0 >= d1 and d0 >= d2:
-        c0, c1, c2 = d0, q01 + q10, q02 + q20
+        c0, c1, c2 = d0, (zero + r01) + r10, (zero + r02) + r20
     elif d1 >= d2:
-        c0, c1, c2 = q01 + q10, d1, q12 + q21
+        c0, c1, c2 = (zero + r01) + r10, d1, (zero + r12) + r21
     else:
-        c0, c1, c2 = q02 + q20, q12 + q21, d2
+        c0, c1, c2 = (zero + r02) + r20, (zero + r12) + r21, d2
     scale = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     n = (c0 / scale, c1 / scale, c2 / scale)
     dot = n[0] * a0 + n[1] * a1 + n[2] * a2
@@ -533,7 +536,7 @@ def _log_single(R: NDArray[np.float64]) -> NDArray[np.float64] | None:
         if abs(dot) <= 8.0 * (worst + 4.0 * _EPS):
             sign = _nearest_skew_sign(R, np.array(n, dtype=np.float64))
     f = phi * sign
-    return np.array([float(f * n[0]), float(f * n[1]), float(f * n[2])])
+    return np.array((float(f * n[0]), float(f * n[1]), float(f * n[2])))
 
 
 def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
