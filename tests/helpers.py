@@ -7,10 +7,12 @@ on their own, outside pytest.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 import sys
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
@@ -45,3 +47,17 @@ def tool(name: str) -> str:
 def chromium_executable() -> str | None:
     """The Chromium to launch: $CHROMIUM or /usr/bin/chromium if present, else PATH's."""
     return CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
+
+
+def load_script(path: Path, name: str) -> ModuleType:
+    """Import a file of ``scripts/`` (not a package) as module ``name``, as MkDocs loads hooks.
+
+    The module is registered in ``sys.modules`` first: dataclasses look their module up there.
+    """
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module

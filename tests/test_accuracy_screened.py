@@ -10,14 +10,13 @@ claims, and the measurements also check that the screen agrees with mpmath on th
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 from types import ModuleType
 
 import numpy as np
 import pytest
 
+from helpers import load_script
 from rodrigues import exp, log
 from rodrigues.reference import exp_reference, log_reference
 
@@ -33,13 +32,7 @@ pytestmark = pytest.mark.skipif(
 
 @pytest.fixture(scope="module")
 def bench() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("bench_under_test", BENCH)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    return load_script(BENCH, "bench_under_test")
 
 
 def samples(regime: str) -> np.ndarray:

@@ -11,7 +11,6 @@ projects for numbering, links and warnings.
 from __future__ import annotations
 
 import csv
-import importlib.util
 import json
 import logging
 import math
@@ -39,6 +38,7 @@ if str(ROOT) not in sys.path:
 import rodrigues.closed_form
 import rodrigues.cross
 import rodrigues.series
+from helpers import load_script
 
 EPS = float(np.finfo(np.float64).eps)
 AXIS = np.array([2.0, 3.0, 6.0]) / 7.0  # the axis the error figures state they use
@@ -89,13 +89,7 @@ def every(rows: list[Any], count: int) -> list[Any]:
 
 @pytest.fixture(scope="module")
 def hook() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("figures_hook_under_test", HOOK_PATH)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # as MkDocs does; dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
+    return load_script(HOOK_PATH, "figures_hook_under_test")
 
 
 # ---------------------------------------------------------------------------------------

@@ -7,14 +7,14 @@ again; environments that compile differently get different folders.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
 import jinja2
 import pytest
+
+from helpers import load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 HOOK = ROOT / "scripts" / "hooks" / "jinja_cache.py"
@@ -26,13 +26,7 @@ TEMPLATE = """{% macro row(x) %}<td>{{ x | upper }}</td>{% endmacro %}
 
 @pytest.fixture(scope="module")
 def hook() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("jinja_cache_under_test", HOOK)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    return load_script(HOOK, "jinja_cache_under_test")
 
 
 def environment(templates: Path, **options: Any) -> jinja2.Environment:

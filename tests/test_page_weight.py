@@ -8,7 +8,6 @@ file that is only linked to.
 from __future__ import annotations
 
 import gzip
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -16,7 +15,7 @@ from types import ModuleType
 
 import pytest
 
-from helpers import CHROMIUM
+from helpers import CHROMIUM, load_script
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "page_weight.py"
@@ -50,13 +49,7 @@ def run_tool(*args: str) -> subprocess.CompletedProcess[str]:
 
 @pytest.fixture(scope="module")
 def tool() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("page_weight_under_test", SCRIPT)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
+    return load_script(SCRIPT, "page_weight_under_test")
 
 
 @pytest.fixture
