@@ -116,8 +116,8 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     tests check this in every regime). Batches are evaluated in blocks of 6144 vectors with
     preallocated buffers, so that the temporary memory does not grow with the batch (it is
     at most about 1.9 times the output for small batches), and a batch of $10^6$ vectors
-    takes about 0.8 to 0.9 times the time of SciPy's ``Rotation.from_rotvec(w).as_matrix()``
-    (``scripts/bench.py``).
+    takes 0.76 to 0.97 times the time of SciPy's ``Rotation.from_rotvec(w).as_matrix()``
+    (``scripts/bench.py``, in runs of one day on one machine).
 
     References
     ----------

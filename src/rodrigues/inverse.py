@@ -163,7 +163,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     A single ``float64`` matrix takes a fast path in ``longdouble`` scalars (4 to 7
     microseconds by branch and machine load, about a tenth of SciPy's time, and the same
     result as the batched path to the last bit); batches are evaluated in blocks of 8192
-    with preallocated buffers, at 0.3 to 0.36 of the time of SciPy's
+    with preallocated buffers, at 0.28 to 0.38 of the time of SciPy's
     ``Rotation.from_matrix(R).as_rotvec()`` for $10^6$ matrices (``scripts/bench.py``).
 
     Examples
