@@ -50,7 +50,7 @@ _NEAR_PI_COS = -0.5
 # The logarithm proper is evaluated in numpy's long double, which is the x87 80-bit format
 # (64-bit significand) on x86-64 Linux: its rounding errors, 2^-11 of float64's, leave only
 # the final rounding to float64 and the rounding of R itself (measured by scripts/bench.py:
-# at most about 0.63 eps relative to |omega|, against 1.1 to 1.5 eps in float64). Where long
+# at most about 0.63 eps relative to |omega|, against 2.0 eps in float64). Where long
 # double is float64 itself (MSVC, Apple arm64) the same code runs in float64; on aarch64 Linux
 # it is IEEE quadruple precision, done in software: more accurate again, and much slower.
 _WIDE = np.longdouble
@@ -123,10 +123,10 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     All of this is evaluated in ``numpy.longdouble`` (64-bit significand on x86-64 Linux), and
     each component of $\boldsymbol\omega$ is rounded to ``float64`` once: the skew part,
-    the trace, the norm, $\operatorname{atan2}$ (whose ``float64`` version alone is off by up
-    to about 1.4 units in the last place) and the products then add errors about $2^{-11}$
-    of a ``float64`` rounding, and what is left is the final rounding and the rounding of
-    $R$ itself. Evaluated in ``float64`` the same formulas were measured at up to 2.0 machine
+    the trace, the norm, $\operatorname{atan2}$ (numpy's ``float64`` version alone is off by
+    up to 0.79 units in the last place, measured over $10^6$ arguments) and the products then
+    add errors about $2^{-11}$ of a ``float64`` rounding, and what is left is the final
+    rounding and the rounding of $R$ itself. Evaluated in ``float64`` the same formulas were measured at up to 2.0 machine
     epsilons (over $10^5$ samples per regime: 1.4 at small angles, 2.0 at moderate ones, 1.3
     near $\pi$); where ``longdouble`` is ``float64`` (Windows, macOS on arm64) that is what
     one gets.
