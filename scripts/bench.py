@@ -14,12 +14,14 @@ Prints one table, measured in one run on this machine:
 * the largest error per angle regime, in units of float64 eps, for ours and scipy, over 10^5
   samples per regime, screened in long double and the worst re-measured against a 60-digit
   mpmath reference (rodrigues.reference): exp entrywise, absolute up to pi and relative to
-  |omega| beyond it; log componentwise, relative to |omega| (the reference inverts the float64 matrix given to
-  both, via the nearest rotation); and the exp(log R) round trip, entrywise, with beside it
-  the same round trip through the correctly rounded log and exp (``rodrigues.reference``
-  rounded to float64), which is what the best float64 functions give on the same samples:
-  near pi the components of omega lie in [2, 4), where float64's spacing is 2 eps, so even
-  that round trip is not exact.
+  |omega| beyond it; log componentwise, relative to |omega| (the reference inverts the
+  float64 matrix given to both, via the nearest rotation); and the exp(log R) round trip,
+  entrywise, with beside it the same round trip through the correctly rounded log and exp
+  (``rodrigues.reference`` rounded to float64), which is what the best float64 functions
+  give on the same samples: near pi the components of omega lie in [2, 4), where float64's
+  spacing is 2 eps, so even that round trip is not exact.
+
+A full run takes about 3 minutes, most of it the long double screens and mpmath.
 
 Run: ``uv run python scripts/bench.py`` (add ``--quick`` for fewer samples and repeats).
 """
