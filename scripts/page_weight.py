@@ -40,15 +40,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
+from chromium_flags import HEADLESS_FLAGS
+
+CHROMIUM_ARGS = list(HEADLESS_FLAGS)
 #: Columns of the table: Playwright's resource types, grouped.
 KINDS = {
     "document": "html",

@@ -26,17 +26,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from chromium_flags import HEADLESS_FLAGS
+
 PRINT_PAGE = "print_page.html"
 DEFAULT_NAME = "rodrigues.pdf"
-#: Flags for a quiet, offline, single-use headless browser.
+#: The project's headless flags, and quiet printing.
 CHROMIUM_FLAGS = (
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
+    *HEADLESS_FLAGS,
     "--no-default-browser-check",
     "--hide-scrollbars",
     "--mute-audio",

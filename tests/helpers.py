@@ -1,8 +1,8 @@
 """What several test modules need alike: the tools of this environment and the browser.
 
 Importable as ``helpers`` from every test module and conftest: pyproject.toml's pytest
-``pythonpath`` puts ``tests/`` on ``sys.path``. The scripts in ``scripts/`` keep their own Chromium flags: they run
-on their own, outside pytest.
+``pythonpath`` puts ``tests/`` on ``sys.path``, and ``scripts/`` too, whose
+``chromium_flags`` gives the tests the flags the scripts launch Chromium with.
 """
 
 from __future__ import annotations
@@ -16,21 +16,15 @@ from types import ModuleType
 
 import pytest
 
+from chromium_flags import HEADLESS_FLAGS
+
 #: The executables of the environment running the tests (ruff, mypy, twine, mike, ...).
 BIN = Path(sys.executable).parent
 
 #: Debian's Chromium, unless $CHROMIUM names another.
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-#: Flags for a quiet, offline, single-use headless browser.
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
+#: Flags for a quiet, offline, single-use headless browser (the scripts' own).
+CHROMIUM_ARGS = list(HEADLESS_FLAGS)
 
 
 def tool(name: str) -> str:

@@ -9,7 +9,6 @@ the chapter titles and the equation numbers.
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
 import subprocess
@@ -17,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+
+from helpers import load_script
 
 ROOT = Path(__file__).resolve().parents[2]
 PRINT_PAGE = "print_page.html"
@@ -136,12 +137,7 @@ def test_print_page_equation_links_resolve_inside_it(site: Any) -> None:
 
 
 def load_print_pdf() -> Any:
-    spec = importlib.util.spec_from_file_location("print_pdf", ROOT / "scripts" / "print_pdf.py")
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script(ROOT / "scripts" / "print_pdf.py", "print_pdf")
 
 
 @pytest.fixture(scope="module")
