@@ -108,12 +108,8 @@ def test_exp_batched_matches_single_and_scipy(w: np.ndarray) -> None:
     assert r.shape == (*w.shape, 3)
     flat = w.reshape(-1, 3)
     singles = np.array([exp(v) for v in flat]).reshape(r.shape)
-    # Identical bits wherever the entries are normal numbers; below 2^-1022 (subnormal
-    # entries, from components near 1e-308) the two paths may round a few spacings apart.
-    normal = np.abs(r) >= np.finfo(np.float64).tiny
-    assert np.array_equal(r[normal], singles[normal])
-    sub = float(np.finfo(np.float64).smallest_subnormal)
-    assert (np.abs(r - singles)[~normal] <= 4 * sub).all()
+    # Identical bits, subnormal entries and intermediates included.
+    assert np.array_equal(r, singles)
     scale = np.maximum(1.0, np.linalg.norm(w, axis=-1))[..., None, None]
     theirs = Rotation.from_rotvec(flat).as_matrix().reshape(r.shape)
     assert (np.abs(r - theirs) <= 8 * EPS * scale).all()
@@ -137,6 +133,38 @@ def test_exp_large_and_huge_norms_stay_rotations() -> None:
             assert np.allclose(np.linalg.det(r), 1.0, rtol=0, atol=8 * EPS)
         # the single path is the batched one (or, for norms above 2^511, defers to it)
         assert np.array_equal(exp(w), [exp(v) for v in w])
+
+
+def test_exp_single_is_batched_with_subnormal_components() -> None:
+    # Components near 1e-308 beside a normal angle make Rodrigues' parameters and their
+    # products subnormal, where two orders of the same operations round differently (CI
+    # found [1.5, 2.2e-308, 2.2e-308] one spacing apart). Magnitudes from 1e-323 to 100.
+    rng = np.random.default_rng(17)
+    n = 20000
+    w = 10.0 ** rng.uniform(-323.0, 2.0, size=(n, 3)) * rng.choice([-1.0, 1.0], size=(n, 3))
+    w[np.arange(n), rng.integers(0, 3, n)] = rng.uniform(-4.0, 4.0, n)
+    w[rng.random((n, 3)) < 0.1] = 0.0
+    w[0] = [1.5, 2.2250738585072014e-308, 2.2250738585072014e-308]
+    assert np.array_equal(exp(w), [exp(v) for v in w])
+    # and the entries that are not exactly 0 or 1 are still correctly rounded to an eps
+    # relative or a few subnormal spacings absolute
+    exact = exp_reference(w[:200])
+    sub = float(np.finfo(np.float64).smallest_subnormal)
+    r = exp(w[:200])
+    assert (np.abs(r - exact) <= np.maximum(3 * EPS * np.abs(exact), 4 * sub) + 3 * EPS).all()
+
+
+def test_exp_row_beside_a_huge_row_gets_its_own_bits() -> None:
+    # A row is redone with the scaled norm only if its own norm needs it: a vector with
+    # components above 2^510 (norm below 2^511) gets the same bits in a batch that also holds
+    # a norm of 1e300 as alone. (At such angles one ulp of the norm is 1e137 radians, so two
+    # roundings of it give unrelated rotations.)
+    rng = np.random.default_rng(19)
+    for power in (510.3, 510.9, 511.0, 511.5, 600.0):
+        w = rng.normal(size=(300, 3)) * 2.0**power
+        w[0] = [1e300, 2e300, -1e299]
+        assert np.array_equal(exp(w), [exp(v) for v in w]), power
+        assert np.array_equal(exp(w[1:]), exp(w)[1:]), power
 
 
 def test_exp_batch_spanning_blocks_with_tiny_and_huge_rows() -> None:

@@ -200,12 +200,15 @@ def _exp_block_main(
 
     ``out`` is (9, m): row 3i + j receives the entries R_ij. ``buf`` is (16, m) scratch.
 
-    The same arithmetic as `_exp_block()`, to the last bit, in 28 ufunc calls per block
-    instead of 51 and without its mask, several of them on (3, m) slices of the scratch (the
-    three components at once). It is exact only for $\phi \ge$ ``_TINY`` (there
-    $\mathbf c = \tan(\phi/2)\,\mathbf n$ is far from the subnormals, so halving and doubling
-    it are exact) and for $\phi \le$ ``_HUGE``; the caller redoes the other rows with
-    `_exp_block()` (tiny angles) or `_exp_fix_huge()`.
+    The arithmetic of `_exp_block()` in 28 ufunc calls per block instead of 51 and without
+    its mask, several of them on (3, m) slices of the scratch (the three components at once).
+    It is valid only for $\phi \ge$ ``_TINY`` and $\phi \le$ ``_HUGE``; the caller redoes
+    the other rows with `_exp_block()` (tiny angles) or `_exp_fix_huge()`. It forms
+    $\mathbf c$ as $(\tan(\phi/2)/\phi)\,\boldsymbol\omega$ where `_exp_block()` halves
+    $(2\tan(\phi/2)/\phi)\,\boldsymbol\omega$: the same bits, except where a component of
+    $\mathbf c$ or a product of them is subnormal (components near $10^{-308}$ beside a
+    normal angle), where the two may round a spacing apart. `_exp_single()` follows this
+    kernel's operations for these angles, so single and batched results stay identical.
     """
     c, s = buf[0:3], buf[3:6]
     xs, ys, d = buf[6:9], buf[9:12], buf[12:15]
@@ -334,9 +337,17 @@ def _exp_rows(
 
 
 def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]]) -> None:
-    """Redo the rows whose squared norm may have overflowed, with an exactly scaled norm."""
+    """Redo the rows whose squared norm may have overflowed, with an exactly scaled norm.
+
+    The rows are those whose norm, computed as the kernel and `_exp_single()` compute it, is
+    above ``_HUGE`` (or infinite): which rows are redone depends on each row alone, so a
+    vector gets the same bits in any batch and alone.
+    """
     w = flat.astype(np.float64, copy=False)
-    rows = np.flatnonzero(np.abs(w).max(axis=-1) > _HUGE / 2.0)
+    with np.errstate(over="ignore"):
+        sq = w * w
+        norm = np.sqrt((sq[:, 0] + sq[:, 1]) + sq[:, 2])
+    rows = np.flatnonzero(~(norm <= _HUGE))
     wr = np.ascontiguousarray(w[rows])
     phi, _ = _norm_scaled(wr)
     if not np.isfinite(phi).all():
@@ -352,32 +363,40 @@ def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]
 def _exp_single(x: float, y: float, z: float) -> NDArray[np.float64] | None:
     """Rodrigues' formula for one float64 vector in Python floats; None for the batch path.
 
-    The operations of `_exp_block()`, in the same order, with numpy's own tangent (not
-    ``math.tan``, which differs from it in the last bit for about 0.5% of arguments): so the
-    result is the batched one to the last bit, for every vector this path takes (all but the
-    huge and the non-finite ones, which return None and go through the batched path).
+    The operations of the batched kernel that would take this vector (`_exp_block()` with
+    $k = 1$ below ``_TINY``, `_exp_block_main()` above it), in the same order, with numpy's
+    own tangent (not ``math.tan``, which differs from it in the last bit for about 0.5% of
+    arguments): so the result is the batched one to the last bit, for every vector this path
+    takes (all but the huge and the non-finite ones, which return None and go through the
+    batched path), subnormal intermediates included.
     """
     ss = (x * x + y * y) + z * z
     # Also False for NaN and infinities, and where the squares overflow (as in exp's loop).
     if not ss <= _HUGE_SQUARED:
         return None
     phi = math.sqrt(ss)
-    h = phi * 0.5
-    # k = 2 tan(phi/2)/phi, 1 to rounding below _TINY (and 0/0 at 0), as in _exp_block.
-    k = 1.0 if phi < _TINY else float(np.tan(h)) / h
-    ux, uy, uz = k * x, k * y, k * z
-    cx, cy, cz = ux * 0.5, uy * 0.5, uz * 0.5
-    sx, sy, sz = cx * cx, cy * cy, cz * cz
-    e = 1.0 / (((sx + sy) + sz) + 1.0)
-    e2 = e + e
-    ex, ey, ez = e * ux, e * uy, e * uz
-    pxy, pxz, pyz = ex * cy, ex * cz, ey * cz
+    if phi < _TINY:
+        # _exp_block with k = 1 (2 tan(phi/2)/phi is 1 to rounding, and 0/0 at 0): u = omega,
+        # c = omega/2, l = e u.
+        cx, cy, cz = x * 0.5, y * 0.5, z * 0.5
+        sx, sy, sz = cx * cx, cy * cy, cz * cz
+        e = 1.0 / (((sx + sy) + sz) + 1.0)
+        e2 = e + e
+        lx, ly, lz = e * x, e * y, e * z
+    else:
+        # _exp_block_main: c = g omega with g = tan(phi/2)/phi, l = 2e c.
+        g = float(np.tan(phi * 0.5)) / phi
+        cx, cy, cz = g * x, g * y, g * z
+        sx, sy, sz = cx * cx, cy * cy, cz * cz
+        e2 = 2.0 / (((sx + sy) + sz) + 1.0)
+        lx, ly, lz = cx * e2, cy * e2, cz * e2
+    pxy, pxz, pyz = lx * cy, lx * cz, ly * cz
     d0 = _diag(sy + sz, sx + 1.0, e2)
     d1 = _diag(sx + sz, sy + 1.0, e2)
     d2 = _diag(sx + sy, sz + 1.0, e2)
     # A flat list and a reshape build the array about twice as fast as nested lists.
     return np.array(
-        [d0, pxy - ez, pxz + ey, pxy + ez, d1, pyz - ex, pxz - ey, pyz + ex, d2]
+        [d0, pxy - lz, pxz + ly, pxy + lz, d1, pyz - lx, pxz - ly, pyz + lx, d2]
     ).reshape(3, 3)
 
 
