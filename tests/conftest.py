@@ -1,10 +1,13 @@
 """Shared test settings: one hypothesis profile for the whole suite.
 
 Modest example counts and no per-example deadline (the machine is shared, and timing is
-measured by the benchmark scripts, never by the tests).
+measured by the benchmark scripts, never by the tests). ``HYPOTHESIS_PROFILE=deep`` runs
+50 times as many examples, to search for rare failures before CI's random draws meet them.
 """
 
 from __future__ import annotations
+
+import os
 
 from hypothesis import HealthCheck, settings
 
@@ -14,4 +17,10 @@ settings.register_profile(
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],
 )
-settings.load_profile("rodrigues")
+settings.register_profile(
+    "deep",
+    max_examples=3000,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "rodrigues"))

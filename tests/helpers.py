@@ -26,6 +26,14 @@ CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
 #: Flags for a quiet, offline, single-use headless browser (the scripts' own).
 CHROMIUM_ARGS = list(HEADLESS_FLAGS)
 
+#: The deep hypothesis profile (see conftest.py) multiplies every example count by this.
+DEEP_FACTOR = 50 if os.environ.get("HYPOTHESIS_PROFILE") == "deep" else 1
+
+
+def examples(n: int) -> int:
+    """A test's own hypothesis example count, scaled like the profile's under the deep run."""
+    return n * DEEP_FACTOR
+
 
 def tool(name: str) -> str:
     """An executable of this environment (next to the running Python), else from PATH."""

@@ -11,6 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from helpers import examples
 from rodrigues.cross import hat
 from rodrigues.error import (
     lagrange_bound,
@@ -61,7 +62,7 @@ def test_truncation_error_against_gammainc(n: int) -> None:
         assert close(float(g), remainder_gammainc(x, n)), (x, n)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(st.floats(0.0, 100.0), st.integers(0, 200))
 def test_truncation_error_relative_accuracy_property(x: float, n: int) -> None:
     assert close(float(truncation_error(x, n)), remainder_gammainc(x, n))
@@ -242,7 +243,7 @@ def test_terms_needed_is_minimal(tol: float) -> None:
         assert (later <= tol).all()
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(st.floats(0.0, 60.0), st.floats(-250.0, -0.5))
 def test_terms_needed_property(x: float, log10_tol: float) -> None:
     tol = 10.0**log10_tol

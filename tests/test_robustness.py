@@ -27,9 +27,12 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import rodrigues
+from helpers import examples
 from rodrigues import inverse
 
-SETTINGS = settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(
+    max_examples=examples(30), deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
 EPS64 = float(np.finfo(np.float64).eps)
 EPS32 = float(np.finfo(np.float32).eps)
 

@@ -13,6 +13,7 @@ import scipy.linalg
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from helpers import examples
 from rodrigues.cross import hat
 from rodrigues.series import (
     SeriesOverflowError,
@@ -150,7 +151,7 @@ def test_regrouped_equals_expm_series_of_hat(n: int) -> None:
     assert (np.abs(lhs - rhs).max(axis=(-2, -1)) <= tol).all()
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(
     st.lists(st.floats(-12.0, 12.0), min_size=3, max_size=3),
     st.integers(min_value=0, max_value=40),
