@@ -10,7 +10,9 @@ projects for numbering, links and warnings.
 
 from __future__ import annotations
 
+import colorsys
 import csv
+import hashlib
 import json
 import logging
 import math
@@ -281,6 +283,144 @@ def test_compact_svg_moves_only_inherited_marker_styles() -> None:
     # Markers in different styles are left alone too.
     mixed = group("fill: red").replace(b"fill: red", b"fill: blue", 1)
     assert compact_svg(mixed).count(b"style=") == 3
+
+
+# ---------------------------------------------------------------------------------------
+# The two palettes: contrast, and the dark twin of every figure
+
+HEX_RE = re.compile(r"#[0-9a-fA-F]{6}\b")
+#: A fill colour in a style attribute.
+FILL_RE = re.compile(r"fill:\s*(#[0-9a-fA-F]{6})")
+PAGES = {"light": "#ffffff", "dark": "#1e2129"}  # Material's default and slate backgrounds
+
+
+def wcag_contrast(a: str, b: str) -> float:
+    """WCAG 2.x contrast ratio, written out here from the definition (not the style's)."""
+
+    def luminance(colour: str) -> float:
+        rgb = [int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5)]
+        lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    hi, lo = sorted((luminance(a), luminance(b)), reverse=True)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def test_wcag_contrast_matches_published_values() -> None:
+    from scripts.figures import style
+
+    # Values printed by WCAG's own examples and common checkers.
+    for a, b, expected in (
+        ("#ffffff", "#000000", 21.0),
+        ("#777777", "#ffffff", 4.48),
+        ("#595959", "#ffffff", 7.0),
+        ("#767676", "#ffffff", 4.54),
+    ):
+        assert wcag_contrast(a, b) == pytest.approx(expected, abs=0.01)
+        assert style.contrast(a, b) == pytest.approx(expected, abs=0.01)
+    assert style.BACKGROUNDS == PAGES
+
+
+def text_fills(svg: bytes) -> list[str]:
+    """The fill colour of every glyph and rule of every text element (``text_N`` groups)."""
+    fills = []
+    for element in ET.fromstring(svg).iter():
+        if re.fullmatch(r"text_\d+", element.get("id", "")):
+            for part in element.iter():
+                fills += FILL_RE.findall(part.get("style", ""))
+    return [f.lower() for f in fills]
+
+
+def test_text_reads_on_its_page_in_both_palettes(built: Path) -> None:
+    # WCAG 2 level AA for text: 4.5:1 against the page it is drawn on. The one exception is
+    # text drawn over the heat map's raster (white or black, chosen against the colour map).
+    checked = 0
+    for name in NAMES:
+        for palette, file in (("light", f"{name}.svg"), ("dark", f"{name}-dark.svg")):
+            svg = (built / file).read_bytes()
+            fills = text_fills(svg)
+            assert fills, file
+            for colour in set(fills):
+                if colour in ("#ffffff", "#000000") and b"<image" in svg:
+                    continue
+                ratio = wcag_contrast(colour, PAGES[palette])
+                assert ratio >= 4.5, (file, colour, round(ratio, 2))
+                checked += 1
+    assert checked >= 2 * len(NAMES) + 10  # the inks, and the coloured labels of two figures
+
+
+def test_lines_keep_their_colours_and_read_in_both_palettes() -> None:
+    from scripts.figures import style
+
+    for colour in style.PALETTE:
+        for background in PAGES.values():
+            assert wcag_contrast(colour, background) >= 2.0, (colour, background)
+    for palette, ink in style.INKS.items():
+        assert wcag_contrast(ink, PAGES[palette]) >= 7.0, palette
+    for palette, page in PAGES.items():
+        for colour, text in style.TEXT_COLOURS[palette].items():
+            assert wcag_contrast(text, page) >= 4.5, (palette, colour)
+            assert text != colour.lower()  # never a line colour (the swap relies on it)
+            # the same hue, to within the rounding of 8-bit channels
+            hue = colorsys.rgb_to_hls(*(int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5)))[0]
+            got = colorsys.rgb_to_hls(*(int(text[i : i + 2], 16) / 255 for i in (1, 3, 5)))[0]
+            assert min(abs(hue - got), 1 - abs(hue - got)) < 0.01, (palette, colour, text)
+
+
+def test_every_figure_has_a_dark_twin_differing_only_in_colours(built: Path) -> None:
+    from scripts.figures import style
+
+    manifest = json.loads((built / "manifest.json").read_text())
+    light_only = {style.INKS["light"], *style.TEXT_COLOURS["light"].values()}
+    dark_only = {style.INKS["dark"], *style.TEXT_COLOURS["dark"].values()}
+    for name in NAMES:
+        entry = manifest["figures"][name]
+        assert entry["svg_dark"] == f"{name}-dark.svg"
+        light = (built / f"{name}.svg").read_text()
+        dark = (built / f"{name}-dark.svg").read_text()
+        assert hashlib.sha256(dark.encode()).hexdigest() == entry["svg_dark_sha256"]
+        assert HEX_RE.sub("#", light) == HEX_RE.sub("#", dark), name
+        used_light = {c.lower() for c in HEX_RE.findall(light)}
+        used_dark = {c.lower() for c in HEX_RE.findall(dark)}
+        assert style.INKS["light"] in used_light, name
+        assert style.INKS["dark"] in used_dark, name
+        assert not used_light & (dark_only - light_only), name
+        assert not used_dark & (light_only - dark_only), name
+
+
+def renamed_ids(svg: bytes) -> bytes:
+    """The SVG with its ids renamed ``i0, i1, ...`` in order of definition.
+
+    Matplotlib names a marker's definition by a hash of its path and style, so the same
+    marker drawn in another colour gets another name; nothing else depends on the names.
+    """
+    names: dict[bytes, bytes] = {}
+    for match in re.finditer(rb'\bid="([^"]+)"', svg):
+        names.setdefault(match.group(1), b"i%d" % len(names))
+    return re.sub(
+        rb'(\bid="|href="#|url\(#)([^")]+)',
+        lambda m: m.group(1) + names.get(m.group(2), m.group(2)),
+        svg,
+    )
+
+
+def test_dark_twin_is_what_the_dark_palette_draws(built: Path) -> None:
+    """The swap of colours gives each figure as drawn in the dark palette, byte for byte
+    once the markers' hashed ids are renamed alike."""
+    from scripts.figures import style
+    from scripts.figures.build import render
+
+    before = dict(style.RCPARAMS)
+    for name in sorted(NAMES):
+        with style.palette("dark"):
+            assert style.INK == style.DARK_INK
+            drawn = style.svg_bytes(render(name)[0])
+        twin = (built / f"{name}-dark.svg").read_bytes()
+        assert renamed_ids(drawn) == renamed_ids(twin), name
+    assert style.INK == "#595959"
+    assert before == style.RCPARAMS  # restored
+    with pytest.raises(ValueError, match="name must be one of"), style.palette("sepia"):
+        pass
 
 
 def test_render_refuses_unknown_names() -> None:
@@ -830,6 +970,21 @@ def test_hook_numbers_figures_and_links_references(
     # The home page shows a figure owned by chapter 1: it keeps its number there.
     assert '<span class="figure-number">Figure 1.2:</span>' in home
     assert '<a href="figures/power-cycle.svg" download>Download SVG</a>' in one
+    assert '(<a href="figures/power-cycle-dark.svg" download>for dark backgrounds</a>)' in one
+    assert (site / "figures" / "power-cycle-dark.svg").read_bytes() == (
+        built / "power-cycle-dark.svg"
+    ).read_bytes()
+    # One image per palette, Material's fragments choosing which shows; the dark one lazy.
+    images = re.findall(r"<img\b[^>]*>", one)
+    assert len(images) == 4, images
+    light = [i for i in images if 'src="figures/power-cycle.svg#only-light"' in i]
+    dark = [i for i in images if 'src="figures/power-cycle-dark.svg#only-dark"' in i]
+    assert len(light) == len(dark) == 1, images
+    assert 'loading="lazy"' in dark[0]
+    assert "loading=" not in light[0]
+    assert re.sub(r'src="[^"]*"|loading="lazy" ', "", light[0]) == re.sub(
+        r'src="[^"]*"|loading="lazy" ', "", dark[0]
+    )  # the same alt text and attributes otherwise
     assert '<a href="figures/power-cycle.csv" download>Download data (CSV)</a>' in one
     assert '<a class="figref" href="#fig-geometry-3d">Figure 1.2</a>' in one
     assert '<a class="figref" href="one.html#fig-power-cycle">Figure 1.1</a>' in two

@@ -1,6 +1,6 @@
 r"""The figures of the rodrigues site, computed by the library.
 
-Build them all (SVG + CSV per figure) into a directory::
+Build them all (two SVGs, one per palette's ink, and a CSV per figure) into a directory::
 
     uv run python -m scripts.figures --out DIR
 

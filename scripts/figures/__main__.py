@@ -11,7 +11,7 @@ from pathlib import Path
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m scripts.figures",
-        description="Build the site's figures (SVG + CSV) from the rodrigues library.",
+        description="Build the site's figures (SVG per palette + CSV) from the rodrigues library.",
     )
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument(
@@ -20,7 +20,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--previews",
         action="store_true",
-        help="also write NAME-light.png and NAME-dark.png (the figure on both page colours)",
+        help="also write NAME-light.png and NAME-dark.png (each palette's drawing on its page)",
     )
     parser.add_argument("--quiet", action="store_true", help="print nothing on success")
     args = parser.parse_args(argv)

@@ -1,4 +1,4 @@
-"""Write every registered figure as ``NAME.svg`` and ``NAME.csv`` into an output directory.
+"""Write every registered figure as ``NAME.svg``, ``NAME-dark.svg`` and ``NAME.csv``.
 
 The entry point is ``uv run python -m scripts.figures --out DIR`` (see ``__main__.py``).
 Besides the figures it writes ``manifest.json``: under ``"figures"``, for each figure built
@@ -47,7 +47,9 @@ class Built:
     """One figure written to disk."""
 
     name: str
+    #: The drawing in the light palette's ink, and in the dark palette's.
     svg: Path
+    svg_dark: Path
     csv: Path
     seconds: float
 
@@ -108,7 +110,11 @@ def build(
     lib: ModuleType | None = None,
     previews: bool = False,
 ) -> list[Built]:
-    """Write ``NAME.svg`` and ``NAME.csv`` for each figure into ``out`` (created if needed)."""
+    """Write ``NAME.svg``, ``NAME-dark.svg`` and ``NAME.csv`` for each figure into ``out``.
+
+    ``out`` is created if needed. ``NAME-dark.svg`` is the drawing of ``NAME.svg`` in the
+    dark palette's ink (see :mod:`scripts.figures.style`).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     if lib is None:
@@ -125,16 +131,22 @@ def build(
             failed[name] = traceback.format_exc(limit=-3)
             continue
         svg_path, csv_path = out / f"{name}.svg", out / f"{name}.csv"
-        svg, table = style.svg_bytes(fig), csv_bytes(data)
-        svg_path.write_bytes(svg)
+        dark_path = out / f"{name}-dark.svg"
+        variants, table = style.palette_variants(style.svg_bytes(fig)), csv_bytes(data)
+        svg_path.write_bytes(variants["light"])
+        dark_path.write_bytes(variants["dark"])
         csv_path.write_bytes(table)
         if previews:
-            list(style.write_png_previews(fig, out / name))
-        built.append(Built(name, svg_path, csv_path, time.perf_counter() - start))
+            with style.palette("dark"):
+                dark, _ = render(name, lib)
+            list(style.write_png_previews({"light": fig, "dark": dark}, out / name))
+        built.append(Built(name, svg_path, dark_path, csv_path, time.perf_counter() - start))
         figures[name] = {
             "svg": svg_path.name,
+            "svg_dark": dark_path.name,
             "csv": csv_path.name,
-            "svg_sha256": hashlib.sha256(svg).hexdigest(),
+            "svg_sha256": hashlib.sha256(variants["light"]).hexdigest(),
+            "svg_dark_sha256": hashlib.sha256(variants["dark"]).hexdigest(),
             "csv_sha256": hashlib.sha256(table).hexdigest(),
         }
     manifest = {"figures": figures, "failed": failed}

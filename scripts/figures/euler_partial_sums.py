@@ -68,7 +68,7 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
             ha="center",
             va="center",
             fontsize=13,
-            color=style.INK,  # text in the ink grey: about 4:1 on both page colours
+            color=style.INK,  # text in the ink: 7:1 on its page in either palette
         )
 
     # E_0 = 0, the empty sum: below the first step, right of the imaginary axis.
@@ -91,7 +91,7 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
         ha="center",
         va="center",
         fontsize=15,
-        color=style.VERMILION,
+        color=style.text_colour(style.VERMILION),
     )
     last = main[TERMS]
     ax.annotate(
@@ -120,7 +120,7 @@ def euler_partial_sums(lib: ModuleType) -> tuple[Figure, Table]:
         fontsize=13,
         linespacing=1.8,
         transform=side.transAxes,
-        color=style.VERMILION,
+        color=style.text_colour(style.VERMILION),
     )
     side.text(
         0.0,

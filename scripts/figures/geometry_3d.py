@@ -129,13 +129,16 @@ def geometry_3d(lib: ModuleType) -> tuple[Figure, Table]:
         _arrow(ax, zero, v, style.BLUE)
         _arrow(ax, zero, turned, style.VERMILION)
         ax.text(
-            *(v + np.array([0.0, -0.12, 0.06])), r"$\mathbf{v}$", fontsize=16, color=style.BLUE
+            *(v + np.array([0.0, -0.12, 0.06])),
+            r"$\mathbf{v}$",
+            fontsize=16,
+            color=style.text_colour(style.BLUE),
         )
         ax.text(
             *(turned + np.array([0.0, 0.08, 0.04])),
             r"$\mathbf{v}'$",
             fontsize=16,
-            color=style.VERMILION,
+            color=style.text_colour(style.VERMILION),
         )
     left.text(*(n + np.array([-0.05, 0.12, -0.05])), r"$\mathbf{n}$", fontsize=16)
 
@@ -148,7 +151,7 @@ def geometry_3d(lib: ModuleType) -> tuple[Figure, Table]:
         *(along + 0.75 * n_cross_v + np.array([0.0, 0.0, -0.22])),
         r"$\mathbf{n}\times\mathbf{v}$",
         fontsize=13,
-        color=style.SKY,
+        color=style.text_colour(style.SKY),
     )
     rim = orbit[int(0.62 * len(orbit))]
     left.text(*(rim + np.array([0.0, 0.0, -0.22])), "$P$", fontsize=14)
@@ -158,25 +161,25 @@ def geometry_3d(lib: ModuleType) -> tuple[Figure, Table]:
         *(along + 1.25 * (mid_arc - along) + np.array([0.0, 0.0, -0.17])),
         r"$\phi$",
         fontsize=16,
-        color=style.PURPLE,
+        color=style.text_colour(style.PURPLE),
     )
     left.text(
         *(along * 0.45 + np.array([0.1, -0.14, 0.0])),
         r"$\mathbf{v}_\parallel$",
         fontsize=15,
-        color=style.GREEN,
+        color=style.text_colour(style.GREEN),
     )
     left.text(
         *(along + across * 0.5 + np.array([0.0, 0.0, 0.08])),
         r"$\mathbf{v}_\perp$",
         fontsize=15,
-        color=style.ORANGE,
+        color=style.text_colour(style.ORANGE),
     )
     left.text(
         *(along + turned_across * 0.6 + np.array([0.0, 0.0, 0.08])),
         r"$\mathbf{v}_\perp'$",
         fontsize=15,
-        color=style.ORANGE,
+        color=style.text_colour(style.ORANGE),
     )
 
     _arrow(right, zero, chain1, style.GREEN, width=2.2)
@@ -189,7 +192,15 @@ def geometry_3d(lib: ModuleType) -> tuple[Figure, Table]:
         (r"$=\ \mathbf{v}'$", style.VERMILION),
     )
     for i, (text, colour) in enumerate(key):
-        fig.text(0.985, 0.97 - 0.085 * i, text, ha="right", va="top", fontsize=13, color=colour)
+        fig.text(
+            0.985,
+            0.97 - 0.085 * i,
+            text,
+            ha="right",
+            va="top",
+            fontsize=13,
+            color=style.text_colour(colour),
+        )
     fig.text(
         0.03,
         0.97,
@@ -198,5 +209,13 @@ def geometry_3d(lib: ModuleType) -> tuple[Figure, Table]:
         va="top",
         fontsize=13,
     )
-    fig.text(0.03, 0.885, r"$\phi = 2\pi/3$", ha="left", va="top", fontsize=13, color=style.PURPLE)
+    fig.text(
+        0.03,
+        0.885,
+        r"$\phi = 2\pi/3$",
+        ha="left",
+        va="top",
+        fontsize=13,
+        color=style.text_colour(style.PURPLE),
+    )
     return fig, data

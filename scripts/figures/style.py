@@ -2,11 +2,19 @@ r"""The one style every figure of the site uses.
 
 Figures are shown as ``<img>`` in the content column, about 6.4 in wide at 100 %, on a white
 page (light palette) or on ``#1e2129`` (dark palette). An ``<img>`` cannot be restyled by the
-page's CSS, so the SVG itself must read on both backgrounds:
+page's CSS, so the SVGs themselves must read on their backgrounds:
 
 * the background is transparent;
-* text, axes, ticks and grid are one neutral grey (:data:`INK`) whose contrast is the same,
-  about 4:1, against white and against ``#1e2129``;
+* text, axes, ticks and grid are one neutral grey, the ink. No grey reads well on both
+  backgrounds (the best one, ``#808080``, has about 4:1 against each, below the 4.5:1 that
+  WCAG asks of text), so every figure is written twice: ``NAME.svg`` in the light palette's
+  ink :data:`INK` (7:1 on white) and ``NAME-dark.svg`` in the dark palette's
+  :data:`DARK_INK` (7:1 on ``#1e2129``), the same drawing with the ink's colour replaced
+  (:func:`palette_variants`). The site shows each in its own palette, with Material's
+  ``#only-light`` and ``#only-dark`` image fragments;
+* text in a data colour (a label in the colour of the arrow it names) is drawn in
+  :func:`text_colour` of it: the same hue and saturation, darkened (light palette) or
+  lightened (dark palette) until it has 4.5:1 on the page; lines keep the palette's colour;
 * data colours are the Okabe-Ito colour-blind-safe palette without its black and its yellow
   (black vanishes on the dark page, yellow on the light one); every remaining colour has a
   contrast of at least 2:1 on both backgrounds, and lines are drawn thick enough (>= 2 px)
@@ -27,6 +35,8 @@ each of them, and no indentation. The CSV beside each figure keeps the data at f
 
 from __future__ import annotations
 
+import colorsys
+import contextlib
 import functools
 import io
 import re
@@ -44,11 +54,14 @@ from matplotlib import mathtext
 from matplotlib.figure import Figure
 
 __all__ = [
+    "BACKGROUNDS",
     "BLUE",
     "DARK_BACKGROUND",
+    "DARK_INK",
     "FIGSIZE",
     "GREEN",
     "INK",
+    "INKS",
     "INK_FAINT",
     "LIGHT_BACKGROUND",
     "ORANGE",
@@ -56,13 +69,21 @@ __all__ = [
     "PURPLE",
     "RCPARAMS",
     "SKY",
+    "TEXT_COLOURS",
+    "TEXT_CONTRAST",
     "VERMILION",
     "WIDTH",
     "blank_figure",
     "compact_svg",
+    "contrast",
     "cycle",
+    "legible",
     "new_figure",
+    "palette",
+    "palette_variants",
+    "relative_luminance",
     "svg_bytes",
+    "text_colour",
     "write_png_previews",
 ]
 
@@ -75,14 +96,66 @@ PURPLE = "#CC79A7"
 SKY = "#56B4E9"
 PALETTE = (BLUE, ORANGE, GREEN, VERMILION, PURPLE, SKY)
 
-#: Text, axes and ticks: a grey with the same contrast (about 4:1) on both page backgrounds.
-INK = "#808080"
-#: Grid lines and reference shapes drawn behind the data.
-INK_FAINT = "#80808060"
+#: Text, axes and ticks in the light palette: contrast 7.0:1 on white (WCAG's AAA level).
+INK = "#595959"
+#: The same in the dark palette (``NAME-dark.svg``): contrast 7.0:1 on ``#1e2129``.
+DARK_INK = "#ababab"
+#: Grid lines and reference shapes drawn behind the data: the ink, 37.5% opaque.
+INK_FAINT = INK + "60"
 
-#: The page backgrounds of the site's two palettes (used for previews only).
+#: The page backgrounds of the site's two palettes.
 LIGHT_BACKGROUND = "#ffffff"
 DARK_BACKGROUND = "#1e2129"
+BACKGROUNDS = {"light": LIGHT_BACKGROUND, "dark": DARK_BACKGROUND}
+INKS = {"light": INK, "dark": DARK_INK}
+#: The contrast that text must have on its page (WCAG 2 level AA, normal-size text).
+TEXT_CONTRAST = 4.5
+
+
+def relative_luminance(colour: str) -> float:
+    """WCAG 2's relative luminance of an sRGB ``#rrggbb`` colour."""
+    channels = [int(colour[i : i + 2], 16) / 255.0 for i in (1, 3, 5)]
+    linear = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in channels]
+    return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2]
+
+
+def contrast(a: str, b: str) -> float:
+    """WCAG 2's contrast ratio of two ``#rrggbb`` colours, from 1 to 21."""
+    high, low = sorted((relative_luminance(a), relative_luminance(b)), reverse=True)
+    return (high + 0.05) / (low + 0.05)
+
+
+def legible(colour: str, palette: str) -> str:
+    """``colour`` as text on ``palette``'s page: its hue and saturation, its lightness moved
+    away from the background in steps of 1/200, at least one step (so that a text colour is
+    never a line colour, which :func:`palette_variants` relies on) and until the contrast is
+    at least 4.5:1."""
+    background = BACKGROUNDS[palette]
+    red, green, blue = (int(colour[i : i + 2], 16) / 255.0 for i in (1, 3, 5))
+    hue, lightness, saturation = colorsys.rgb_to_hls(red, green, blue)
+    step = -0.005 if palette == "light" else 0.005
+    candidate = colour.lower()
+    while candidate == colour.lower() or contrast(candidate, background) < TEXT_CONTRAST:
+        lightness = min(1.0, max(0.0, lightness + step))
+        rgb = colorsys.hls_to_rgb(hue, lightness, saturation)
+        candidate = "#" + "".join(f"{round(c * 255):02x}" for c in rgb)
+    return candidate
+
+
+#: Each data colour as text, per palette (most are changed on one page only).
+TEXT_COLOURS = {palette: {c: legible(c, palette) for c in PALETTE} for palette in BACKGROUNDS}
+
+#: The palette being drawn (see :func:`palette`).
+_drawing = "light"
+
+
+def text_colour(colour: str) -> str:
+    """The colour to write text in that should read as ``colour`` (a palette colour or the
+    ink), in the palette being drawn."""
+    if colour in (INK, INK_FAINT):
+        return colour
+    return TEXT_COLOURS[_drawing][colour]
+
 
 #: Width of every figure in inches: the width of the content column.
 WIDTH = 6.4
@@ -137,6 +210,30 @@ RCPARAMS: dict[str, Any] = {
     "path.simplify": True,
     "image.cmap": "cividis",
 }
+
+
+@contextlib.contextmanager
+def palette(name: str) -> Iterator[None]:
+    """Draw in the colours of palette ``name`` ("light", the default, or "dark").
+
+    Sets :data:`INK`, :data:`INK_FAINT`, the style's ink params and the colours
+    :func:`text_colour` returns. Figures read them when they are drawn, so a figure rendered
+    inside this context is that palette's drawing from the start. The site's dark SVGs are
+    made by :func:`palette_variants` instead (cheaper, the same bytes: the tests compare
+    the two); this context draws the dark previews.
+    """
+    global INK, INK_FAINT, _drawing
+    if name not in BACKGROUNDS:
+        msg = f"name must be one of {sorted(BACKGROUNDS)}; got {name!r}"
+        raise ValueError(msg)
+    saved = INK, INK_FAINT, _drawing, {k: v for k, v in RCPARAMS.items() if v == INK}
+    INK, INK_FAINT, _drawing = INKS[name], INKS[name] + "60", name
+    RCPARAMS.update(dict.fromkeys(saved[3], INK))
+    try:
+        yield
+    finally:
+        INK, INK_FAINT, _drawing, params = saved
+        RCPARAMS.update(params)
 
 
 def _share_mathtext_layouts() -> bool:
@@ -302,14 +399,49 @@ def compact_svg(svg: bytes) -> bytes:
     return re.sub(rb"\n[ \t]+<", b"\n<", svg)
 
 
+#: A colour in a fill or stroke property, as matplotlib writes it into an SVG.
+_COLOUR_PROPERTY_RE = re.compile(rb"((?:fill|stroke|color):\s*)(#[0-9a-fA-F]{6})\b")
+
+#: The colours that differ between the palettes' drawings: light -> dark.
+_TO_DARK = {INKS["light"]: INKS["dark"]} | {
+    TEXT_COLOURS["light"][c]: TEXT_COLOURS["dark"][c] for c in PALETTE
+}
+# A colour swapped must mean one thing: neither a line colour nor a colour of the other palette.
+if (len(_TO_DARK) != len(PALETTE) + 1) or set(_TO_DARK) & {
+    c.lower() for c in (*PALETTE, *_TO_DARK.values(), "#000000", "#ffffff")
+}:
+    msg = f"the light palette's ink and text colours are not distinct: {_TO_DARK}"
+    raise RuntimeError(msg)
+
+
+def palette_variants(svg: bytes) -> dict[str, bytes]:
+    """The light drawing and its dark twin: the ink and the text colours swapped, nothing else.
+
+    Matplotlib writes every colour as ``#rrggbb`` in a ``style`` property (transparency goes
+    into a separate ``-opacity`` property), so each is found exactly where it is used. The
+    colours swapped are the light ink and the light text colours of :func:`text_colour`,
+    which are used for nothing else; an embedded raster image (the heat map's) is base64,
+    which has no ``#``.
+    """
+
+    def swap(match: re.Match[bytes]) -> bytes:
+        colour = match.group(2).decode().lower()
+        return match.group(1) + _TO_DARK.get(colour, colour).encode()
+
+    return {"light": svg, "dark": _COLOUR_PROPERTY_RE.sub(swap, svg)}
+
+
 def _png_on(fig: Figure, background: str, path: Path, dpi: int) -> None:
     with mpl.rc_context(RCPARAMS):
         fig.savefig(path, format="png", dpi=dpi, transparent=False, facecolor=background)
 
 
-def write_png_previews(fig: Figure, stem: Path, dpi: int = 100) -> Iterator[Path]:
-    """Write ``STEM-light.png`` and ``STEM-dark.png``: the figure on both page backgrounds."""
+def write_png_previews(figures: dict[str, Figure], stem: Path, dpi: int = 100) -> Iterator[Path]:
+    """Write ``STEM-light.png`` and ``STEM-dark.png``: each palette's drawing on its page.
+
+    ``figures`` maps ``"light"`` and ``"dark"`` to the figure drawn in that palette's ink.
+    """
     for tag, background in (("light", LIGHT_BACKGROUND), ("dark", DARK_BACKGROUND)):
         path = stem.with_name(f"{stem.name}-{tag}.png")
-        _png_on(fig, background, path, dpi)
+        _png_on(figures[tag], background, path, dpi)
         yield path

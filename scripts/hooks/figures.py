@@ -9,8 +9,8 @@ One job: the figures. In order of the build's events:
   versions of Python, numpy, mpmath and matplotlib. An unchanged key reuses the cache; once
   the current key's figures are there, the folders of every other key are deleted, and so
   are the scratch folders of builds that died (their process is gone). Each
-  ``NAME.svg`` and ``NAME.csv`` is added to the site as a generated file ``figures/NAME.svg``,
-  ``figures/NAME.csv``; nothing is written into ``docs/``, so ``mkdocs serve`` never reacts to
+  ``NAME.svg``, ``NAME-dark.svg`` and ``NAME.csv`` is added to the site as a generated file
+  under ``figures/``; nothing is written into ``docs/``, so ``mkdocs serve`` never reacts to
   its own output. ``RODRIGUES_FIGURE_CACHE`` moves the cache elsewhere. The builder's
   bytecode goes to ``pycache/`` in the cache (``PYTHONPYCACHEPREFIX``), so that a new key
   does not compile matplotlib again, nor write ``.pyc`` files where ``mkdocs serve`` looks.
@@ -25,8 +25,11 @@ One job: the figures. In order of the build's events:
   When the math hook has put ``chapter_number`` in ``page.meta``, the two numberings are
   checked to agree.
 * ``on_page_content``: each figure's caption gets ``Figure 8.1:`` in front and the links
-  "Download SVG" and "Download data (CSV)" at the end; ``\figref{fig-NAME}`` in the prose
-  becomes a link "Figure 8.1" to the figure, on whatever page it is.
+  "Download SVG" (and its twin "for dark backgrounds") and "Download data (CSV)" at the end;
+  its image becomes two, ``NAME.svg#only-light`` and ``NAME-dark.svg#only-dark``, which
+  Material shows each in its own palette (see :func:`palette_images`);
+  ``\figref{fig-NAME}`` in the prose becomes a link "Figure 8.1" to the figure, on whatever
+  page it is.
 
 Warnings (so that ``mkdocs build --strict`` fails): a ``\figref`` to no figure, a figure whose
 image was not built (or is not under ``figures/``), a figure with no or empty alt text, a
@@ -264,7 +267,7 @@ def on_files(files: Files, config: Any) -> Files:
     manifest = _read_manifest(STATE.figure_dir) or {}
     figures: dict[str, dict[str, str]] = manifest.get("figures", {})
     for name in sorted(figures):
-        for kind in ("svg", "csv"):
+        for kind in ("svg", "svg_dark", "csv"):
             uri = f"{SITE_DIR}/{figures[name][kind]}"
             existing = files.get_file_from_path(uri)
             if existing is not None:
@@ -387,12 +390,15 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
             )
         else:
             svg = get_relative_url(f"{SITE_DIR}/{name}.svg", page.url)
+            dark = get_relative_url(f"{SITE_DIR}/{name}-dark.svg", page.url)
             csv = get_relative_url(f"{SITE_DIR}/{name}.csv", page.url)
             links = (
                 ' <span class="figure-downloads">'
-                f'<a href="{svg}" download>Download SVG</a> · '
+                f'<a href="{svg}" download>Download SVG</a> '
+                f'(<a href="{dark}" download>for dark backgrounds</a>) · '
                 f'<a href="{csv}" download>Download data (CSV)</a></span>'
             )
+            body = body.replace(img.group(0), palette_images(img.group(0), name), 1)
         label = f'<span class="figure-number">Figure {figure.number}:</span> '
         if CAPTION_RE.search(body) is None:
             log.warning("%s: figure %s has no <figcaption>", where, fig_id)
@@ -404,6 +410,34 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
 
     text = FIGURE_RE.sub(one_figure, html_text)
     return _link_figrefs(text, page)
+
+
+def palette_images(img: str, name: str) -> str:
+    """The ``<img>`` of figure ``name`` as two: one per palette, each in its own ink.
+
+    Material hides an image whose URL ends in ``#only-light`` in the dark palette and one
+    ending in ``#only-dark`` in the light palette. The dark one is also ``loading="lazy"``,
+    so that a reader of the light palette (the default, and print) never downloads it: a
+    lazy image that is not displayed is not fetched. An image whose URL already has a
+    fragment is left as the author wrote it.
+    """
+    src = SRC_RE.search(img)
+    if src is None or "#" in src.group("src"):
+        return img
+    url = src.group("src")
+    path, _, query = url.partition("?")
+    query = f"?{query}" if query else ""
+    dark_url = path.removesuffix(f"{name}.svg") + f"{name}-dark.svg" + query
+    quote = src.group(1)
+
+    def with_src(new: str) -> str:
+        return img[: src.start()] + f"src={quote}{new}{quote}" + img[src.end() :]
+
+    light = with_src(f"{url}#only-light")
+    dark = with_src(f"{dark_url}#only-dark")
+    if not re.search(r"\bloading\s*=", dark, re.IGNORECASE):
+        dark = dark[:4] + ' loading="lazy"' + dark[4:]
+    return light + dark
 
 
 def _figure_name(img_attrs: str) -> str | None:
