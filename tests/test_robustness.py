@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import pytest
 import scipy.linalg
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -330,6 +330,7 @@ def test_exp(omega: Any) -> None:
 
 @SETTINGS
 @given(anything((3,)), anything((3,)))
+@example(np.array([1.0, 1.0, 1.0], dtype=np.float32), [1, 1, 1])
 def test_rotate(omega: Any, v: Any) -> None:
     result = call(rodrigues.rotate, omega, v, names=("omega", "v"))
     w, x = as_array(omega), as_array(v)
@@ -339,13 +340,16 @@ def test_rotate(omega: Any, v: Any) -> None:
     assert not must_refuse(v, (3,)), "rotate accepted bad v"
     assert w is not None
     assert x is not None
+    batch = np.broadcast_shapes(w.shape[:-1], x.shape[:-1])
+    assert result.shape == (*batch, 3)
+    # The reference matrix in the precision of the result: a float32 omega beside a float64
+    # (or integer) v is rotated in float64, where exp of the float32 omega rounded to float32
+    # would be a float32 eps off (found by the deep hypothesis run: [1, 1, 1] and [1, 1, 1]).
     R = (
-        rodrigues.exp(w)
+        rodrigues.exp(w.astype(result.dtype))
         if np.isfinite(np.linalg.norm(w.astype(np.float64), axis=-1)).all()
         else None
     )
-    batch = np.broadcast_shapes(w.shape[:-1], x.shape[:-1])
-    assert result.shape == (*batch, 3)
     x64 = x.astype(np.float64)
     if R is not None and np.max(np.abs(x64), initial=0) < 1e150:
         expected = np.einsum("...ij,...j->...i", R.astype(np.float64), x64)
