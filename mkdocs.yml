@@ -134,6 +134,7 @@ extra_css:
   - stylesheets/extra.css
 extra_javascript:
   - javascripts/equations.js
+  - javascripts/figures.js
 
 watch:
   - src

@@ -974,17 +974,13 @@ def test_hook_numbers_figures_and_links_references(
     assert (site / "figures" / "power-cycle-dark.svg").read_bytes() == (
         built / "power-cycle-dark.svg"
     ).read_bytes()
-    # One image per palette, Material's fragments choosing which shows; the dark one lazy.
+    # One image, naming the drawing of each palette for docs/javascripts/figures.js.
     images = re.findall(r"<img\b[^>]*>", one)
-    assert len(images) == 4, images
-    light = [i for i in images if 'src="figures/power-cycle.svg#only-light"' in i]
-    dark = [i for i in images if 'src="figures/power-cycle-dark.svg#only-dark"' in i]
-    assert len(light) == len(dark) == 1, images
-    assert 'loading="lazy"' in dark[0]
-    assert "loading=" not in light[0]
-    assert re.sub(r'src="[^"]*"|loading="lazy" ', "", light[0]) == re.sub(
-        r'src="[^"]*"|loading="lazy" ', "", dark[0]
-    )  # the same alt text and attributes otherwise
+    assert len(images) == 2, images
+    shown = next(i for i in images if "power-cycle" in i)
+    assert 'src="figures/power-cycle.svg"' in shown
+    assert 'data-src-light="figures/power-cycle.svg"' in shown
+    assert 'data-src-dark="figures/power-cycle-dark.svg"' in shown
     assert '<a href="figures/power-cycle.csv" download>Download data (CSV)</a>' in one
     assert '<a class="figref" href="#fig-geometry-3d">Figure 1.2</a>' in one
     assert '<a class="figref" href="one.html#fig-power-cycle">Figure 1.1</a>' in two

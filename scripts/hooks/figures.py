@@ -26,8 +26,8 @@ One job: the figures. In order of the build's events:
   checked to agree.
 * ``on_page_content``: each figure's caption gets ``Figure 8.1:`` in front and the links
   "Download SVG" (and its twin "for dark backgrounds") and "Download data (CSV)" at the end;
-  its image becomes two, ``NAME.svg#only-light`` and ``NAME-dark.svg#only-dark``, which
-  Material shows each in its own palette (see :func:`palette_images`);
+  its image names both drawings, ``NAME.svg`` and ``NAME-dark.svg``, for the script that
+  shows the one of the palette in use (see :func:`palette_image`);
   ``\figref{fig-NAME}`` in the prose becomes a link "Figure 8.1" to the figure, on whatever
   page it is.
 
@@ -398,7 +398,7 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
                 f'(<a href="{dark}" download>for dark backgrounds</a>) · '
                 f'<a href="{csv}" download>Download data (CSV)</a></span>'
             )
-            body = body.replace(img.group(0), palette_images(img.group(0), name), 1)
+            body = body.replace(img.group(0), palette_image(img.group(0), name), 1)
         label = f'<span class="figure-number">Figure {figure.number}:</span> '
         if CAPTION_RE.search(body) is None:
             log.warning("%s: figure %s has no <figcaption>", where, fig_id)
@@ -412,32 +412,28 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
     return _link_figrefs(text, page)
 
 
-def palette_images(img: str, name: str) -> str:
-    """The ``<img>`` of figure ``name`` as two: one per palette, each in its own ink.
+def palette_image(img: str, name: str) -> str:
+    """The ``<img>`` of figure ``name``, naming both palettes' drawings.
 
-    Material hides an image whose URL ends in ``#only-light`` in the dark palette and one
-    ending in ``#only-dark`` in the light palette. The dark one is also ``loading="lazy"``,
-    so that a reader of the light palette (the default, and print) never downloads it: a
-    lazy image that is not displayed is not fetched. An image whose URL already has a
-    fragment is left as the author wrote it.
+    ``src`` stays the light drawing (``data-src-light``); ``data-src-dark`` names its twin,
+    which ``docs/javascripts/figures.js`` puts in ``src`` while the dark palette is on. One
+    image, so a reader downloads the drawing of the palette in use (in the dark palette, the
+    light one too, which the HTML starts loading before any script runs). Two images, one
+    hidden per palette by Material's ``#only-light`` and ``#only-dark``, would cost every
+    reader both; made lazy, the hidden one is never fetched but Material's instant
+    navigation then often fails to scroll to a link's anchor. An image whose URL already
+    has a fragment, or names its dark twin itself, is left as the author wrote it.
     """
     src = SRC_RE.search(img)
-    if src is None or "#" in src.group("src"):
+    if src is None or "#" in src.group("src") or "data-src-dark" in img:
         return img
     url = src.group("src")
     path, _, query = url.partition("?")
     query = f"?{query}" if query else ""
-    dark_url = path.removesuffix(f"{name}.svg") + f"{name}-dark.svg" + query
+    dark = path.removesuffix(f"{name}.svg") + f"{name}-dark.svg" + query
     quote = src.group(1)
-
-    def with_src(new: str) -> str:
-        return img[: src.start()] + f"src={quote}{new}{quote}" + img[src.end() :]
-
-    light = with_src(f"{url}#only-light")
-    dark = with_src(f"{dark_url}#only-dark")
-    if not re.search(r"\bloading\s*=", dark, re.IGNORECASE):
-        dark = dark[:4] + ' loading="lazy"' + dark[4:]
-    return light + dark
+    names = f" data-src-light={quote}{url}{quote} data-src-dark={quote}{dark}{quote}"
+    return img[: src.end()] + names + img[src.end() :]
 
 
 def _figure_name(img_attrs: str) -> str | None:

@@ -8,6 +8,7 @@ math rendered and the equation on screen, below the sticky header.
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import pytest
@@ -188,5 +189,73 @@ def test_palette_toggle_persists(light: Any, server: Any, nav_order: list[str]) 
     assert tab.evaluate(scheme) == "slate", "the dark palette was lost on navigation"
     tab.reload(wait_until="load")
     assert tab.evaluate(scheme) == "slate", "the dark palette was not remembered on reload"
+    assert not errors, f"console errors: {errors}"
+    tab.close()
+
+
+DRAWINGS = """() => [...document.querySelectorAll('article img[data-src-dark]')].map((img) => ({
+    src: img.currentSrc, complete: img.complete, width: img.naturalWidth,
+    light: new URL(img.dataset.srcLight, location.href).href,
+    dark: new URL(img.dataset.srcDark, location.href).href }))"""
+
+
+def wait_for_drawings(tab: Any, which: str, where: str) -> None:
+    """Every figure of the page shows its ``which`` ("light" or "dark") drawing, loaded."""
+    try:
+        tab.wait_for_function(
+            f"""() => {{ const d = ({DRAWINGS})();
+                return d.length > 0 && d.every((i) => i.src === i.{which} && i.complete
+                                                      && i.width > 0); }}""",
+            timeout=10_000,
+        )
+    except Exception:  # noqa: BLE001 (report what is shown instead of the timeout)
+        pytest.fail(f"{where}: figures not in their {which} drawing: {tab.evaluate(DRAWINGS)}")
+
+
+def test_figures_follow_the_palette(
+    light: Any, server: Any, site: Any, nav_order: list[str]
+) -> None:
+    """The dark palette shows each figure's dark drawing, across instant navigation, on
+    reload and back; the light palette never fetches a dark drawing."""
+
+    def has_figure(name: str) -> bool:
+        return any("data-src-dark" in img.attrs for img in site.page(name).root.find_all("img"))
+
+    first, second = next(
+        (a, b) for a, b in itertools.pairwise(nav_order) if has_figure(a) and has_figure(b)
+    )
+    tab, errors = open_page(light, server.url(first))
+    fetched: list[str] = []
+    tab.on("request", lambda r: fetched.append(r.url))
+    wait_for_drawings(tab, "light", first)
+    tab.locator("label[title='Switch to the dark palette']").first.click()
+    wait_for_drawings(tab, "dark", f"{first} after switching to the dark palette")
+    link_to(tab, ".md-footer__link--next", second, first).click()
+    tab.wait_for_function(
+        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
+    )
+    tab.wait_for_function(
+        "(name) => document.querySelector('article img[data-src-dark]') !== null",
+        arg=second,
+        timeout=10_000,
+    )
+    wait_for_drawings(tab, "dark", f"{second} after instant navigation")
+    assert kept_document(tab), f"{first} -> {second} reloaded the page"
+    tab.reload(wait_until="load")
+    wait_for_drawings(tab, "dark", f"{second} after reload")
+    tab.locator("label[title='Switch to the light palette']").first.click()
+    wait_for_drawings(tab, "light", f"{second} after switching back")
+    assert any(url.endswith("-dark.svg") for url in fetched)
+    assert not errors, f"console errors: {errors}"
+    tab.close()
+
+    # A reader of the light palette fetches no dark drawing.
+    tab, errors = open_page(light, server.url(second))
+    fetched = []
+    tab.on("request", lambda r: fetched.append(r.url))
+    tab.reload(wait_until="load")
+    wait_for_drawings(tab, "light", second)
+    tab.wait_for_timeout(300)
+    assert not [url for url in fetched if url.endswith("-dark.svg")], fetched
     assert not errors, f"console errors: {errors}"
     tab.close()
