@@ -10,8 +10,8 @@ page's CSS, so the SVGs themselves must read on their backgrounds:
   WCAG asks of text), so every figure is written twice: ``NAME.svg`` in the light palette's
   ink :data:`INK` (7:1 on white) and ``NAME-dark.svg`` in the dark palette's
   :data:`DARK_INK` (7:1 on ``#1e2129``), the same drawing with the ink's colour replaced
-  (:func:`palette_variants`). The site shows each in its own palette, with Material's
-  ``#only-light`` and ``#only-dark`` image fragments;
+  (:func:`palette_variants`). The site shows the drawing of the palette in use (the figure
+  hook names both on the ``<img>``, ``docs/javascripts/figures.js`` picks one);
 * text in a data colour (a label in the colour of the arrow it names) is drawn in
   :func:`text_colour` of it: the same hue and saturation, darkened (light palette) or
   lightened (dark palette) until it has 4.5:1 on the page; lines keep the palette's colour;
