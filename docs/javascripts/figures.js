@@ -21,9 +21,10 @@
     attributes: true,
     attributeFilter: ["data-md-color-scheme"],
   });
+  // Now (the palette is set before this script runs, and document$ may have fired already),
+  // and after every page that instant navigation brings in.
+  showPaletteDrawings();
   if (typeof document$ !== "undefined") {
     document$.subscribe(showPaletteDrawings);
-  } else {
-    showPaletteDrawings();
   }
 })();

@@ -212,11 +212,13 @@ def wait_for_drawings(tab: Any, which: str, where: str) -> None:
         pytest.fail(f"{where}: figures not in their {which} drawing: {tab.evaluate(DRAWINGS)}")
 
 
+@pytest.mark.parametrize("transport", ["http", "file"])
 def test_figures_follow_the_palette(
-    light: Any, server: Any, site: Any, nav_order: list[str]
+    light: Any, server: Any, site: Any, nav_order: list[str], transport: str
 ) -> None:
-    """The dark palette shows each figure's dark drawing, across instant navigation, on
-    reload and back; the light palette never fetches a dark drawing."""
+    """The dark palette shows each figure's dark drawing, across navigation (instant over
+    http, a full load over file://), on reload and back; the light palette never fetches a
+    dark drawing."""
 
     def has_figure(name: str) -> bool:
         return any("data-src-dark" in img.attrs for img in site.page(name).root.find_all("img"))
@@ -224,7 +226,8 @@ def test_figures_follow_the_palette(
     first, second = next(
         (a, b) for a, b in itertools.pairwise(nav_order) if has_figure(a) and has_figure(b)
     )
-    tab, errors = open_page(light, server.url(first))
+    url = server.url if transport == "http" else server.file_url
+    tab, errors = open_page(light, url(first))
     fetched: list[str] = []
     tab.on("request", lambda r: fetched.append(r.url))
     wait_for_drawings(tab, "light", first)
@@ -239,23 +242,24 @@ def test_figures_follow_the_palette(
         arg=second,
         timeout=10_000,
     )
-    wait_for_drawings(tab, "dark", f"{second} after instant navigation")
-    assert kept_document(tab), f"{first} -> {second} reloaded the page"
+    wait_for_drawings(tab, "dark", f"{second} after navigation over {transport}")
+    if transport == "http":
+        assert kept_document(tab), f"{first} -> {second} reloaded the page"
     tab.reload(wait_until="load")
     wait_for_drawings(tab, "dark", f"{second} after reload")
     tab.locator("label[title='Switch to the light palette']").first.click()
     wait_for_drawings(tab, "light", f"{second} after switching back")
-    assert any(url.endswith("-dark.svg") for url in fetched)
+    assert any(u.endswith("-dark.svg") for u in fetched)
     assert not errors, f"console errors: {errors}"
     tab.close()
 
     # A reader of the light palette fetches no dark drawing.
-    tab, errors = open_page(light, server.url(second))
+    tab, errors = open_page(light, url(second))
     fetched = []
     tab.on("request", lambda r: fetched.append(r.url))
     tab.reload(wait_until="load")
     wait_for_drawings(tab, "light", second)
     tab.wait_for_timeout(300)
-    assert not [url for url in fetched if url.endswith("-dark.svg")], fetched
+    assert not [u for u in fetched if u.endswith("-dark.svg")], fetched
     assert not errors, f"console errors: {errors}"
     tab.close()
