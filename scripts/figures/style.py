@@ -100,8 +100,10 @@ PALETTE = (BLUE, ORANGE, GREEN, VERMILION, PURPLE, SKY)
 INK = "#595959"
 #: The same in the dark palette (``NAME-dark.svg``): contrast 7.0:1 on ``#1e2129``.
 DARK_INK = "#ababab"
+#: The opacity of faint ink, as the two hex digits appended to it (0x60: 37.5%).
+_FAINT = "60"
 #: Grid lines and reference shapes drawn behind the data: the ink, 37.5% opaque.
-INK_FAINT = INK + "60"
+INK_FAINT = INK + _FAINT
 
 #: The page backgrounds of the site's two palettes.
 LIGHT_BACKGROUND = "#ffffff"
@@ -112,10 +114,15 @@ INKS = {"light": INK, "dark": DARK_INK}
 TEXT_CONTRAST = 4.5
 
 
+def _rgb(colour: str) -> tuple[float, float, float]:
+    """The channels of ``#rrggbb`` in [0, 1]."""
+    red, green, blue = (int(colour[i : i + 2], 16) / 255.0 for i in (1, 3, 5))
+    return red, green, blue
+
+
 def relative_luminance(colour: str) -> float:
     """WCAG 2's relative luminance of an sRGB ``#rrggbb`` colour."""
-    channels = [int(colour[i : i + 2], 16) / 255.0 for i in (1, 3, 5)]
-    linear = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in channels]
+    linear = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in _rgb(colour)]
     return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2]
 
 
@@ -131,8 +138,7 @@ def legible(colour: str, palette: str) -> str:
     never a line colour, which :func:`palette_variants` relies on) and until the contrast is
     at least 4.5:1."""
     background = BACKGROUNDS[palette]
-    red, green, blue = (int(colour[i : i + 2], 16) / 255.0 for i in (1, 3, 5))
-    hue, lightness, saturation = colorsys.rgb_to_hls(red, green, blue)
+    hue, lightness, saturation = colorsys.rgb_to_hls(*_rgb(colour))
     step = -0.005 if palette == "light" else 0.005
     candidate = colour.lower()
     while candidate == colour.lower() or contrast(candidate, background) < TEXT_CONTRAST:
@@ -227,7 +233,7 @@ def palette(name: str) -> Iterator[None]:
         msg = f"name must be one of {sorted(BACKGROUNDS)}; got {name!r}"
         raise ValueError(msg)
     saved = INK, INK_FAINT, _drawing, {k: v for k, v in RCPARAMS.items() if v == INK}
-    INK, INK_FAINT, _drawing = INKS[name], INKS[name] + "60", name
+    INK, INK_FAINT, _drawing = INKS[name], INKS[name] + _FAINT, name
     RCPARAMS.update(dict.fromkeys(saved[3], INK))
     try:
         yield
@@ -441,7 +447,7 @@ def write_png_previews(figures: dict[str, Figure], stem: Path, dpi: int = 100) -
 
     ``figures`` maps ``"light"`` and ``"dark"`` to the figure drawn in that palette's ink.
     """
-    for tag, background in (("light", LIGHT_BACKGROUND), ("dark", DARK_BACKGROUND)):
+    for tag, background in BACKGROUNDS.items():
         path = stem.with_name(f"{stem.name}-{tag}.png")
         _png_on(figures[tag], background, path, dpi)
         yield path

@@ -344,9 +344,8 @@ def _exp_fix_huge(flat: NDArray[np.floating[Any]], out: NDArray[np.floating[Any]
     vector gets the same bits in any batch and alone.
     """
     w = flat.astype(np.float64, copy=False)
-    with np.errstate(over="ignore"):
-        sq = w * w
-        norm = np.sqrt((sq[:, 0] + sq[:, 1]) + sq[:, 2])
+    norm = np.empty(len(w))
+    _norm_fast(w.T, norm, np.empty((3, len(w))))  # exp's errstate lets it overflow quietly
     rows = np.flatnonzero(~(norm <= _HUGE))
     wr = np.ascontiguousarray(w[rows])
     phi, _ = _norm_scaled(wr)
