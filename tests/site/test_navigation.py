@@ -263,3 +263,31 @@ def test_figures_follow_the_palette(
     assert not [u for u in fetched if u.endswith("-dark.svg")], fetched
     assert not errors, f"console errors: {errors}"
     tab.close()
+
+
+def test_figure_captions_fit_a_phone(browser: Any, server: Any, site: Any) -> None:
+    """At 390 px every figure's download links stay inside the figure (they wrap)."""
+    pages = [
+        name
+        for name in site.names()
+        if name.endswith(".html")
+        and name != "print_page.html"
+        and site.page(name).root.find_all(cls="figure-downloads")
+    ]
+    assert pages
+    context = browser.new_context(viewport={"width": 390, "height": 844})
+    problems = []
+    for name in pages:
+        tab = context.new_page()
+        tab.goto(server.file_url(name), wait_until="load")
+        overflow = tab.evaluate(
+            """() => [...document.querySelectorAll('.figure-downloads')].map((links) => {
+                const figure = links.closest('figure').getBoundingClientRect();
+                const box = links.getBoundingClientRect();
+                return Math.max(box.right - figure.right, figure.left - box.left);
+            })"""
+        )
+        problems += [f"{name}: links {px:.0f} px outside the figure" for px in overflow if px > 1]
+        tab.close()
+    context.close()
+    assert not problems, "\n".join(problems)
