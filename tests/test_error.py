@@ -289,6 +289,16 @@ def test_terms_needed_bad_tol_value(tol: float) -> None:
         terms_needed(1.0, tol)
 
 
+def test_terms_needed_refuses_angles_beyond_its_limit() -> None:
+    # Beyond 1e4 rad (about e * 1e4 terms) it refuses, naming the angle and where it is,
+    # instead of evaluating for minutes.
+    with pytest.raises(
+        ValueError,
+        match=r"phi must have \|phi\| <= 10000 .*got 1000000\.0 at flat index 1; reduce the angle",
+    ):
+        terms_needed([1.0, -1e6], 1e-10)
+
+
 def test_terms_needed_bad_tol_kind() -> None:
     with pytest.raises(TypeError, match="tol must"):
         terms_needed(1.0, "1e-3")  # type: ignore[arg-type]
