@@ -8,11 +8,14 @@ Measures, in one process, on this machine:
   the median of several repeats, in CPU time of this process (``time.process_time``), so that
   other processes on a shared machine inflate it less than wall-clock time would; only the
   ratios ours / scipy are comparable between runs;
-* the floor numpy sets: the number of numpy calls (ufuncs, numpy functions, array methods)
-  one call of exp and of log makes at each N, and the cost of that many of numpy's cheapest
-  calls (a float64 add with ``out=`` on one element) plus, on all N items, the one
+* the floor numpy sets, two ways: the number of numpy calls (ufuncs, numpy functions, array
+  methods) one call of exp and of log makes at each N, and the cost of that many of numpy's
+  cheapest calls (a float64 add with ``out=`` on one element) plus, on all N items, the one
   transcendental function the formula cannot do without (``tan`` for exp, the long double
-  ``arctan2`` for log);
+  ``arctan2`` for log); and the least kernel, timed in turns with ours and scipy's: the work
+  every numpy exp (log) does whatever its formula, the norm, one ``tan`` and one pass writing
+  each entry of the result (the skew part, the trace, one ``float64`` ``arctan2`` and one pass
+  writing each component), with no arithmetic for the entries and no checks;
 * log at exact half turns (the rotations exp(pi n) rounded to float64, whose sign needs the
   careful branch) beside log of ordinary rotations, N = 10^4;
 * the peak extra memory of a batched call (tracemalloc peak minus the output, as a multiple of
@@ -246,19 +249,162 @@ def per_item_ns(
     ours: Callable[[], object], theirs: Callable[[], object], items: int, repeats: int, calls: int
 ) -> tuple[float, float]:
     """Median CPU time per item (vector or matrix) of ours and scipy's, interleaved, in ns."""
-    t = interleaved(
-        {
-            "ours": lambda: [ours() for _ in range(calls)],
-            "scipy": lambda: [theirs() for _ in range(calls)],
-        },
-        repeats,
-    )
+    times = per_item_times({"ours": ours, "scipy": theirs}, items, repeats, calls)
+    return times["ours"], times["scipy"]
+
+
+def per_item_times(
+    funcs: dict[str, Callable[[], object]], items: int, repeats: int, calls: int
+) -> dict[str, float]:
+    """Median CPU time per item of each function, interleaved, in ns."""
+    t = interleaved({k: _calls(f, calls) for k, f in funcs.items()}, repeats)
     scale = 1e9 / (items * calls)
-    return statistics.median(t["ours"]) * scale, statistics.median(t["scipy"]) * scale
+    return {k: statistics.median(v) * scale for k, v in t.items()}
+
+
+#: Rows per block of the comparison kernels below, as in the library: the scratch stays in the
+#: cache however large the batch.
+BLOCK = 4096
+
+
+def blocked(
+    kernel: Callable[[np.ndarray, np.ndarray, np.ndarray], object],
+    x: np.ndarray,
+    width: int,
+    rows: int,
+    shape: tuple[int, ...],
+) -> np.ndarray:
+    """Run ``kernel(block, out, scratch)`` on blocks of the (m, width) rows of ``x``, into
+    (k, len(shape)) rows of a result of trailing shape ``shape``, with (rows, k) scratch."""
+    flat = x.reshape(-1, width)
+    m = flat.shape[0]
+    out = np.empty((m, math.prod(shape)))
+    scratch = np.empty((rows, min(m, BLOCK)))
+    for start in range(0, m, BLOCK):
+        block = flat[start : start + BLOCK]
+        kernel(block, out[start : start + BLOCK], scratch[:, : block.shape[0]])
+    return out.reshape((*x.shape[: x.ndim - (2 if width == 9 else 1)], *shape))
+
+
+def floor_exp(w: np.ndarray) -> np.ndarray:
+    """The least work any numpy exp does: the norm, one tangent of the half angle and one
+    pass writing each of the nine entries into the (..., 3, 3) result; no arithmetic for the
+    entries themselves, so the result is not a rotation."""
+    return blocked(_floor_exp, w, 3, 13, (3, 3))
+
+
+def _floor_exp(rows: np.ndarray, out: np.ndarray, buf: np.ndarray) -> None:
+    wt = rows.T
+    sq, phi = buf[0:3], buf[3]
+    np.multiply(wt, wt, out=sq)
+    np.add(sq[0], sq[1], out=phi)
+    np.add(phi, sq[2], out=phi)
+    np.sqrt(phi, out=phi)
+    np.multiply(phi, 0.5, out=phi)
+    np.tan(phi, out=phi)
+    _write_rows(
+        out, buf[4:13], lambda res: np.multiply(phi, wt[:, None], out=res.reshape(3, 3, -1))
+    )
+
+
+def plain_exp(w: np.ndarray) -> np.ndarray:
+    r"""Rodrigues' formula in the fewest numpy calls found (22 a block), for comparison only:
+    with $\mathbf g = \tan(\phi/2)\,\mathbf n$ and $f = 2/(1 + \mathbf g\cdot\mathbf g)$,
+    $R_{ii} = 1 - f(g_j^2 + g_k^2)$ and $R_{ij} = f(g_i g_j \mp g_k)$, without the careful
+    diagonal of `rodrigues.exp`, its guard at $\phi = 0$ or its check for overflow."""
+    return blocked(_plain_exp, w, 3, 33, (3, 3))
+
+
+def _plain_exp(rows: np.ndarray, out: np.ndarray, b: np.ndarray) -> None:
+    wt = rows.T
+    sq, phi, t, g, s, x, f, lin = b[0:3], b[3], b[4], b[5:10], b[10:15], b[15:18], b[18], b[19:24]
+    # Small blocks straight into the result, large ones into scratch copied over in one pass.
+    o = out.T if rows.shape[0] < 1000 else b[24:33]
+    np.multiply(wt, wt, out=sq)
+    np.add(sq[0], sq[1], out=phi)
+    np.add(phi, sq[2], out=phi)
+    np.sqrt(phi, out=phi)
+    np.multiply(phi, 0.5, out=t)
+    np.tan(t, out=t)
+    np.divide(t, phi, out=t)
+    np.multiply(t, wt, out=g[0:3])  # g_0, g_1, g_2, g_0, g_1: cyclic pairs are slices
+    np.multiply(t, wt[0:2], out=g[3:5])
+    np.multiply(g, g, out=s)
+    np.add(s[1:4], s[2:5], out=x)
+    np.add(x[0], s[0], out=f)
+    np.add(f, 1.0, out=f)
+    np.divide(2.0, f, out=f)
+    np.multiply(f, x, out=x)
+    np.subtract(1.0, x, out=o[0::4])
+    np.multiply(f, g, out=lin)
+    np.multiply(lin[0:3], g[1:4], out=x)
+    np.subtract(x[0:2], lin[2:4], out=o[1:6:4])
+    np.subtract(x[2], lin[4], out=o[6])
+    np.add(x[0:2], lin[2:4], out=o[3:8:4])
+    np.add(x[2], lin[4], out=o[2])
+    if o is not out.T:
+        np.copyto(out, o.T)
+
+
+def floor_log(r: np.ndarray) -> np.ndarray:
+    """The least work any numpy log does: the skew part, the trace, the angle by one
+    ``float64`` arctan2 and one pass writing each of the three components; no check that the
+    matrix is a rotation, no care at small angles or half turns."""
+    return blocked(_floor_log, r, 9, 11, (3,))
+
+
+def _floor_log(flat: np.ndarray, out: np.ndarray, buf: np.ndarray) -> None:
+    rt = flat.T
+    a, sq, c, s = buf[0:3], buf[3:6], buf[6], buf[7]
+    np.subtract(rt[7], rt[5], out=a[0])
+    np.subtract(rt[2], rt[6], out=a[1])
+    np.subtract(rt[3], rt[1], out=a[2])
+    np.multiply(a, a, out=sq)
+    np.add(sq[0], sq[1], out=c)
+    np.add(c, sq[2], out=c)
+    np.sqrt(c, out=s)
+    np.add(rt[0], rt[4], out=c)
+    np.add(c, rt[8], out=c)
+    np.subtract(c, 1.0, out=c)
+    np.arctan2(s, c, out=c)
+    np.divide(c, s, out=c)
+    _write_rows(out, buf[8:11], lambda res: np.multiply(c, a, out=res))
+
+
+def _write_rows(
+    out: np.ndarray, scratch: np.ndarray, last: Callable[[np.ndarray], object]
+) -> None:
+    """Write the (k, m) rows the call ``last(res)`` produces into the (m, k) ``out``, in the
+    cheaper of two ways (measured): straight into the transposed view for small m, where
+    each ufunc call costs more than its elements, and into contiguous ``scratch`` copied over
+    in one pass for large m, where numpy's loop over a transposed output runs along its
+    short axis."""
+    if out.shape[0] < 1000:
+        last(out.T)
+    else:
+        last(scratch)
+        np.copyto(out, scratch.T)
+
+
+def check_comparators() -> None:
+    """The plain formula computes the same rotations as exp, and the least log kernel the same
+    rotation vectors as log away from 0 and pi, to a few rounding errors (else its timing
+    would compare different work)."""
+    w = np.random.default_rng(9).normal(size=(1000, 3))
+    r = exp(w)
+    moderate = exp(unit(np.random.default_rng(10), 1000) * 1.5)
+    for what, got, want in (
+        ("plain_exp", plain_exp(w), r),
+        ("floor_log", floor_log(moderate), log(moderate)),
+    ):
+        gap = float(np.abs(got - want).max()) / EPS
+        if not gap < 16:
+            raise RuntimeError(f"{what} is {gap:.1f} eps from the library: not the same work")
 
 
 def speed_rows(quick: bool, repeats: int) -> list[dict[str, Any]]:
     """exp and log against scipy at every batch size of guarantees.BATCH_SIZES."""
+    check_comparators()
     rng = np.random.default_rng(1)
     rows: list[dict[str, Any]] = []
     budget = 10**3 if quick else 10**4  # items per timed call group
@@ -271,23 +417,45 @@ def speed_rows(quick: bool, repeats: int) -> list[dict[str, Any]]:
             # three branches by angle, and a single input would time one branch only.
             ws, rs = [v.copy() for v in w[:100]], [m.copy() for m in r[:100]]
             cases = {
-                "exp": (_each(exp, ws), _each(_scipy_exp, ws)),
-                "log": (_each(log, rs), _each(_scipy_log, rs)),
+                "exp": {
+                    "ours": _each(exp, ws),
+                    "scipy": _each(_scipy_exp, ws),
+                    "least": _each(floor_exp, ws),
+                    "plain": _each(plain_exp, ws),
+                },
+                "log": {
+                    "ours": _each(log, rs),
+                    "scipy": _each(_scipy_log, rs),
+                    "least": _each(floor_log, rs),
+                },
             }
             items = 100
         else:
             wn, rn = w[:n], r[:n]
             cases = {
-                "exp": (partial(exp, wn), partial(_scipy_exp, wn)),
-                "log": (partial(log, rn), partial(_scipy_log, rn)),
+                "exp": {
+                    "ours": partial(exp, wn),
+                    "scipy": partial(_scipy_exp, wn),
+                    "least": partial(floor_exp, wn),
+                    "plain": partial(plain_exp, wn),
+                },
+                "log": {
+                    "ours": partial(log, rn),
+                    "scipy": partial(_scipy_log, rn),
+                    "least": partial(floor_log, rn),
+                },
             }
             items = n
-        for function, (ours, theirs) in cases.items():
+        for function, funcs in cases.items():
             progress(f"speed: {function}, N = {n:,}")
-            o, s = per_item_ns(ours, theirs, items, repeats, calls)
-            rows.append(
-                {"function": function, "n": n, "ours_ns": o, "scipy_ns": s, "ratio": o / s}
-            )
+            t = per_item_times(funcs, items, repeats, calls)
+            row = {"function": function, "n": n}
+            row.update({f"{who}_ns": ns for who, ns in t.items()})
+            row["ratio"] = t["ours"] / t["scipy"]
+            row["scipy_vs_least"] = t["scipy"] / t["least"]
+            if "plain" in t:
+                row["plain_vs_scipy"] = t["plain"] / t["scipy"]
+            rows.append(row)
     return rows
 
 
@@ -383,6 +551,10 @@ def floor_rows(speed: list[dict[str, Any]], repeats: int) -> list[dict[str, Any]
                     "floor_ns": floor_ns,
                     "ours_vs_floor": row["ours_ns"] / floor_ns,
                     "scipy_vs_floor": row["scipy_ns"] / floor_ns,
+                    "least_ns": row["least_ns"],
+                    "ours_vs_least": row["ours_ns"] / row["least_ns"],
+                    "scipy_vs_least": row["scipy_vs_least"],
+                    "plain_vs_scipy": row.get("plain_vs_scipy", math.nan),
                 }
             )
     return rows
@@ -587,17 +759,38 @@ def render(results: dict[str, Any]) -> str:
             f"{r['function']}, N = {r['n']:,}",
             f"{r['numpy_calls']:,}",
             f"{r['floor_ns']:,.0f}",
-            f"{r['ours_vs_floor']:.2f}",
             f"{r['scipy_vs_floor']:.2f}",
+            f"{r['least_ns']:,.0f}",
+            f"{r['scipy_vs_least']:.2f}",
+            f"{r['ours_vs_least']:.2f}",
+            _cell(r["plain_vs_scipy"], "{:.2f}"),
         ]
         for r in results["floor"]
     ]
     out.append(
-        "the numpy floor: numpy calls per call, and the cost of that many one-element float64 "
-        "adds plus one tan (exp) or long double arctan2 (log) of each item, ns per item"
+        "the numpy floor, ns per item: the calls' floor (as many one-element float64 adds as "
+        "the numpy calls one call makes, plus one tan (exp) or long double arctan2 (log) of each "
+        "item) and the least kernel (the norm, one tan and one pass per entry for exp; the skew "
+        "part, the trace, one float64 arctan2 and one pass per component for log), timed in "
+        "turns with ours and scipy; plain/scipy: Rodrigues' formula in 22 numpy calls, "
+        "without exp's careful diagonal and guards, against scipy"
     )
     out.append("")
-    out.append(markdown_table(["call", "numpy calls", "floor", "ours/floor", "scipy/floor"], rows))
+    out.append(
+        markdown_table(
+            [
+                "call",
+                "numpy calls",
+                "calls' floor",
+                "scipy/calls' floor",
+                "least kernel",
+                "scipy/least",
+                "ours/least",
+                "plain/scipy",
+            ],
+            rows,
+        )
+    )
     out.append("")
     rows = [
         [

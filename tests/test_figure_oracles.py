@@ -440,8 +440,10 @@ def test_bench_cost_draws_its_data() -> None:
 
     assert set(fig.label_colours) == {style.INK}
     lines = fig.lines[0]
-    for key in ("exp_ours_ns", "exp_scipy_ns", "log_ours_ns", "log_scipy_ns"):
-        take_line(lines, n, fig.column(key), key)
+    for function in ("exp", "log"):
+        for who in ("ours", "scipy", "least"):
+            key = f"{function}_{who}_ns"
+            take_line(lines, n, fig.column(key), key)
     assert lines == []
     for function in ("exp", "log"):
         ratio = fig.column(f"{function}_ratio")

@@ -679,10 +679,13 @@ def test_bench_cost_data(built: Path) -> None:
     np.testing.assert_array_equal(column(rows, "n"), _guarantees.BATCH_SIZES)
     for entry in results["speed"]:
         i = _guarantees.BATCH_SIZES.index(entry["n"])
-        for who in ("ours", "scipy"):
+        for who in ("ours", "scipy", "least"):
             got = float(rows[i][f"{entry['function']}_{who}_ns"])
             assert got == pytest.approx(entry[f"{who}_ns"], rel=1e-12)
         assert entry["ratio"] == pytest.approx(entry["ours_ns"] / entry["scipy_ns"], rel=1e-12)
+        assert entry["scipy_vs_least"] == pytest.approx(
+            entry["scipy_ns"] / entry["least_ns"], rel=1e-12
+        )
 
 
 def test_angle_recovery_data(built: Path) -> None:

@@ -5,7 +5,9 @@ times anything, so the figure is the same on every build until the next benchmar
 time per vector of [`exp()`][rodrigues.closed_form.exp] and per matrix of
 [`log()`][rodrigues.inverse.log] at each batch size N (N = 1 is one vector or one matrix
 without a batch dimension), and of ``scipy.spatial.transform.Rotation`` measured in the same
-run, both axes logarithmic. Only the ratios between the lines carry over to another machine.
+run, both axes logarithmic, and of the least numpy kernel (``scripts/bench.py``: the work every
+numpy exp or log does whatever its formula), timed in turns with both. Only the ratios between
+the lines carry over to another machine.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ def bench_cost() -> tuple[Figure, Table]:
     cost = {(row["function"], row["n"]): row for row in speed}
     data: dict[str, list[Any]] = {"n": sizes}
     for function in ("exp", "log"):
-        for who in ("ours", "scipy"):
+        for who in ("ours", "scipy", "least"):
             data[f"{function}_{who}_ns"] = [cost[(function, n)][f"{who}_ns"] for n in sizes]
         data[f"{function}_ratio"] = [cost[(function, n)]["ratio"] for n in sizes]
 
@@ -46,6 +48,8 @@ def bench_cost() -> tuple[Figure, Table]:
         ("exp_scipy_ns", "exp, scipy", style.BLUE, "--", "s"),
         ("log_ours_ns", "log, rodrigues", style.VERMILION, "-", "D"),
         ("log_scipy_ns", "log, scipy", style.VERMILION, "--", "^"),
+        ("exp_least_ns", "exp, least numpy kernel", style.BLUE, ":", None),
+        ("log_least_ns", "log, least numpy kernel", style.VERMILION, ":", None),
     )
     for column, label, colour, dash, marker in lines:
         ax.loglog(
