@@ -193,8 +193,9 @@ _ONE = np.array(1.0)
 _TWO = np.array(2.0)
 _SMALLEST = np.array(float(np.finfo(np.float64).smallest_subnormal))
 # The sum of the squares of omega's components may overflow only where one is above 2^511
-# (the largest and smallest component of a block tell, and a NaN makes both NaN).
+# in size (the largest |omega_i| of a block tells, and a NaN makes it NaN).
 _HUGE = 2.0**511
+_LARGEST = np.maximum.reduce
 
 
 def _exp_kernel(
@@ -223,7 +224,8 @@ def _exp_kernel(
     (s, s0, s1, s2, s21, x, x0, x12, x1, x20, y, y01, y2) = views[13:26]
     diag, r15, r37, r2, r6 = res[0::4], res[1:6:4], res[3:8:4], res[2], res[6]
     wt = block.T
-    if block.max() <= _HUGE and block.min() >= -_HUGE:
+    np.absolute(wt, out=sq)  # the squares overwrite it
+    if _LARGEST(sq, None) <= _HUGE:
         _norm_squared(wt, views)
     else:
         _exp_suspect(wt, views, w, start)
