@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 import threading
 from fractions import Fraction
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -31,23 +31,24 @@ from rodrigues._validation import as_real_array, as_tolerance, at_index
 
 __all__ = ["log", "project_to_rotation"]
 
-# For s = sin(phi) = ||vee(R - R^T)||/2 below 1/16, f = phi/(2 sin phi) = asin(s)/(2s) is summed
-# from its Taylor series in s^2 (8 terms leave a truncation below 2^-64): f = 1/2 + O(s^2) is
-# then correct to half a rounding error, without the trace (whose rounding, relative to
-# 1 - cos(phi), is large at small angles) and without dividing by a tiny (or underflowed) norm.
+# Below phi = pi/6, f = phi/(2 sin phi) is asin(s)/(2s) with s = sin(phi) = ||vee(R - R^T)||/2:
+# its sensitivity to the rounding of s is only s^2/3, and it avoids the trace, whose rounding,
+# relative to 1 - cos(phi), is large at small angles.
+_SMALL_ANGLE = math.pi / 6
+# Where long double is float64 itself, f is summed from its Taylor series in s^2 below s = 1/16
+# (8 terms leave a truncation below 2^-64): f = 1/2 + O(s^2) is then correct to half a rounding
+# error, and it never divides by a tiny or underflowed norm. (In 80-bit long double the squares
+# of float64 entries never underflow, and asin(s)/(2s) is already that accurate.)
 _SERIES_S = 1.0 / 16.0
 # Coefficients of asin(s)/(2s) = sum_k (2k)! / (4^k (k!)^2 (2k + 1)) s^(2k) / 2.
 _ASIN_COEFFS = tuple(
     math.factorial(2 * k) / (4**k * math.factorial(k) ** 2 * (2 * k + 1)) / 2 for k in range(8)
 )
-# Up to s = 1/2 (phi < pi/6), f = asin(s)/(2s): its sensitivity to the rounding of s is only
-# s^2/3, and it avoids the trace, whose rounding still matters at these angles.
-_ASIN_S = 0.5
 
-# Where cos(phi) < -1/2 (phi > 2 pi/3) the axis comes from the symmetric part of R: there the
-# skew part 2 sin(phi) n has lost more than half its relative accuracy (its error is about
-# eps/sin(phi) against eps/(1 - cos(phi)) for the symmetric part).
-_NEAR_PI_COS = -0.5
+# Where cos(phi) < -1/2 (phi > 2 pi/3, tr R - 1 = 2 cos(phi) < -1) the axis comes from the
+# symmetric part of R: there the skew part 2 sin(phi) n has lost more than half its relative
+# accuracy (its error is about eps/sin(phi) against eps/(1 - cos(phi)) for the symmetric part).
+_NEAR_PI_TRACE = -1.0
 
 # The logarithm proper is evaluated in numpy's long double, which is the x87 80-bit format
 # (64-bit significand) on x86-64 Linux: its rounding errors, 2^-11 of float64's, leave only
@@ -57,20 +58,29 @@ _NEAR_PI_COS = -0.5
 _WIDE = np.longdouble
 _WIDE_IS_WIDER = np.finfo(_WIDE).nmant > np.finfo(np.float64).nmant
 
-# Matrices per block: a tenth of the batch (the scratch, about 400 bytes a matrix, then stays
-# below twice the output, 24 bytes a matrix), within bounds: the kernel's hundred or so ufunc
-# calls per block cost little against 1024 matrices, and 4096 stay in the L2 cache.
+# Matrices per block: a tenth of the batch (the scratch, 368 bytes a matrix, then stays below
+# twice the output, 24 bytes a matrix), within bounds: the kernel's sixty or so ufunc calls
+# per block cost little against 1024 matrices, and 4096 stay in the L2 cache.
 _BLOCK = 1024
 _BLOCK_MAX = 4096
+# In blocks of up to this many matrices the branches for small angles and half turns run on
+# every row, and the rows that need them are kept: cheaper than gathering those rows while a
+# ufunc call costs more than its arithmetic.
+_DENSE = 64
+_BUFSIZE = 1024
 # Scratch of up to this many matrices is kept (per thread) for the next call of the same
 # size: building its views costs more than the arithmetic of a small batch.
 _KEEP = 256
 _kept = threading.local()
+_ATOL: dict[np.dtype[Any], float] = {}
 
 
 def _default_atol(dtype: np.dtype[Any]) -> float:
     """sqrt(eps): far above the rounding of any computed rotation, far below a wrong matrix."""
-    return math.sqrt(float(np.finfo(dtype).eps))
+    tol = _ATOL.get(dtype)
+    if tol is None:
+        tol = _ATOL[dtype] = math.sqrt(float(np.finfo(dtype).eps))
+    return tol
 
 
 def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]:
@@ -185,27 +195,48 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     ...
     ValueError: R must be a rotation (det R = +1); got det R = -1
     """
-    r = as_real_array(R, "R", trailing=(3, 3))
-    tol = _default_atol(r.dtype) if atol is None else as_tolerance(atol, "atol")
+    # Non-finite entries make R^T R - I non-finite: the check of each block finds them, and
+    # the finiteness test runs only then (or before an error about atol), for its message.
+    r = as_real_array(R, "R", trailing=(3, 3), finite=False)
+    if atol is None:
+        tol = _default_atol(r.dtype)
+    else:
+        try:
+            tol = as_tolerance(atol, "atol")
+        except (TypeError, ValueError):
+            as_real_array(r, "R", trailing=(3, 3))
+            raise
     shape = r.shape[:-2]
     flat = r.reshape(-1, 3, 3)
     n = flat.shape[0]
     out = np.empty((n, 3), dtype=r.dtype)
     block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 10))))
-    views = _log_scratch(block)
+    s = _log_scratch(block)
     # Entries near the largest float overflow R^T R - I to inf: refused there, quietly.
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        for first in range(0, n, block):
-            # The last block ends at n, overlapping the one before rather than being shorter:
-            # every block then fills the scratch (ufuncs on views of part of it buffer their
-            # operands), and a row gets the same bits in any block.
-            start = min(first, n - block)
-            stop = start + block
-            # A no-op for float64 (no copy); float32 blocks are widened one at a time.
-            rb = flat[start:stop].astype(np.float64, copy=False)
-            worst = _check_rotation_block(rb, views, tol, start, shape)
-            # The logarithm itself in extended precision (see _WIDE), rounded once into out.
-            _log_block(rb, views, out[start:stop], worst)
+    with np.errstate(all="ignore"):
+        # Ufuncs that widen float64 operands buffer them, up to numpy's buffer size (8192)
+        # elements each: smaller buffers keep those copies below a third of a large block's
+        # scratch. (Set inside errstate, which since numpy 2 also scopes the buffer size.)
+        bufsize = np.setbufsize(_BUFSIZE) if block > _DENSE else None
+        try:
+            for first in range(0, n, block):
+                # The last block ends at n, overlapping the one before rather than being
+                # shorter: every block then fills the scratch, and a row gets the same bits in
+                # any block.
+                start = min(first, n - block)
+                stop = start + block
+                part = flat[start:stop] if block < n else flat
+                # float32 blocks are widened one at a time.
+                rb = cast(
+                    "NDArray[np.float64]",
+                    part if part.dtype == np.float64 else part.astype(float),
+                )
+                worst = _check_rotation_block(rb, s, tol, start, r)
+                # The logarithm itself in extended precision (see _WIDE), rounded once into out.
+                _log_block(rb, s, out[start:stop], worst)
+        finally:
+            if bufsize is not None:
+                np.setbufsize(bufsize)
     return out.reshape((*shape, 3))
 
 
@@ -214,52 +245,146 @@ def _where(flat_index: int, shape: tuple[int, ...]) -> str:
     return at_index(np.unravel_index(flat_index, shape)) if shape else ""
 
 
-def _log_scratch(m: int) -> tuple[Any, ...]:
-    """The scratch of `log()` for blocks of m matrices and the views the kernel uses."""
+# The rows of a block's float64 scratch zf, as indices 3i + j of the entries R_ij: rows 5i + j
+# (j < 5) hold R_i(j mod 3), so that the cyclic index pairs of the orthogonality check are
+# slices, and rows 15, 16 and 19 hold R_02, R_10 and R_01 again, so that rows 14, 15, 16 =
+# (R_21, R_02, R_10) and rows 7, 13, 19 = (R_12, R_20, R_01) are slices too (17 and 18 fill).
+_ENTRIES = np.array([3 * i + j % 3 for i in range(3) for j in range(5)] + [2, 3, 0, 0, 1])
+# The column k of the symmetric part, as rows of (d_0, d_1, d_2, s_12, s_02, s_01).
+_NEAR_PI_COLUMNS = np.array([[0, 5, 4], [5, 1, 3], [4, 3, 2]])
+
+
+class _Scratch:
+    """The buffers of `log()` for blocks of m matrices, the views its kernel uses, and its
+    constants as 0-d arrays of the working dtype (cheaper operands than Python floats)."""
+
+    __slots__ = (
+        "a",
+        "cells",
+        "det",
+        "diag",
+        "f",
+        "gram",
+        "gram_left",
+        "gram_right",
+        "m",
+        "near_pi",
+        "one",
+        "one64",
+        "phi",
+        "phi_t",
+        "prod",
+        "q",
+        "small",
+        "sn",
+        "sq",
+        "t",
+        "tiny",
+        "trace_tmp",
+        "two",
+        "u",
+        "v",
+        "wide",
+        "x",
+        "y",
+        "z",
+        "zero",
+        "zf",
+    )
+
+    def __init__(self, m: int, wide: type[np.floating[Any]]) -> None:
+        as_strided = np.lib.stride_tricks.as_strided
+        self.m, self.wide = m, np.dtype(wide)
+        self.zf = zf = np.empty((20, m))
+        z = zf[0:15].reshape(3, 5, m)
+        step = zf.strides[1]
+        self.z = z
+        self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
+        # Columns j and j + d (d = 0, 1) of each row: gram[d, j] = sum_i R_ij R_i(j+d).
+        self.gram_left = z[:, None, 0:3]
+        self.gram_right = as_strided(z, (3, 2, 3, m), (5 * m * step, m * step, m * step, step))
+        # det R = sum_j R_0j (R_1(j+1) R_2(j+2) - R_1(j+2) R_2(j+1)): u = (R_1(j+1), R_1(j+2))
+        # and v = (R_2(j+2), R_2(j+1)) over j.
+        self.u = as_strided(z[1, 1:], (2, 3, m), (m * step, m * step, step))
+        self.v = as_strided(z[2, 2:], (2, 3, m), (-m * step, m * step, step))
+        # The wide rows: a = vee(R - R^T), phi, t = tr R - 1, sn = |a|, f, and the squares of
+        # a over f (which is written after them).
+        buf = np.empty((9, m), dtype=wide)
+        self.a, self.phi, self.t, self.sn, self.f = buf[0:3], buf[3], buf[4], buf[5], buf[6]
+        self.phi_t, self.sq, self.trace_tmp = buf[3:5], buf[6:9], buf[6:9]
+        # The squares are summed from this: 0, or where long double is wider a number below
+        # half a unit of any nonzero sum of squares of float64 differences, which keeps sn = 0
+        # out of the divisions.
+        self.tiny = np.ldexp(wide(1.0), -16000) if _WIDE_IS_WIDER else wide(0.0)
+        # The products of the check, over the wide rows (not yet in use then) where they fit;
+        # their sums over i, the entries of R^T R - I, in the first of them.
+        if buf.nbytes >= 18 * m * 8:
+            self.prod = buf.view(np.float64).reshape(3, 2, 3, m)
+        else:
+            self.prod = np.empty((3, 2, 3, m))
+        self.gram = self.prod[0]
+        self.q = self.prod.reshape(-1)[: 6 * m].reshape(2, 3, m)
+        self.det = self.prod.reshape(-1)[6 * m : 7 * m]
+        self.one, self.two = np.array(1.0, dtype=wide), np.array(2.0, dtype=wide)
+        self.zero, self.one64 = np.array(0.0, dtype=wide), np.array(1.0)
+        self.small = np.array(_SMALL_ANGLE, dtype=wide)
+        self.near_pi = np.array(_NEAR_PI_TRACE, dtype=wide)
+        self.cells = (_NEAR_PI_COLUMNS * m, np.arange(m)) if m <= _DENSE else None
+
+
+def _log_scratch(m: int) -> _Scratch:
+    """The scratch of `log()` for blocks of m matrices (kept for the next call if small)."""
     kept = getattr(_kept, "log", None)
-    if kept is not None and kept[0] == m and kept[1][5].dtype == _WIDE:
-        views: tuple[Any, ...] = kept[1]
-        return views
-    buf, wide = np.empty((32, m)), np.empty((7, m), dtype=_WIDE)
-    # z[i, j] = R_ij for j < 3, and z[i, 3:5] = R_i0, R_i1 again, so that the cyclic index
-    # pairs (j, j+1) are slices. Row 17 of the flat zf is R_02 again, so that zf[1::6] =
-    # (R_01, R_12, R_20) and zf[5::6] = (R_10, R_21, R_02) pair each entry with its transpose.
-    zf = buf[0:20]
-    z = zf[0:15].reshape(3, 5, m)
-    prod, gram = buf[20:23], buf[23:29].reshape(2, 3, m)
-    views = (z, prod, gram, buf[29:32], prod, wide, zf)
+    if kept is not None and kept.m == m and kept.wide == _WIDE:
+        scratch: _Scratch = kept
+        return scratch
+    scratch = _Scratch(m, _WIDE)
     if m <= _KEEP:
-        _kept.log = (m, views)
-    return views
+        _kept.log = scratch
+    return scratch
+
+
+def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
+    """Fill the scratch ``s`` with the entries of the (m, 3, 3) block ``r``; return the six
+    $|R^T R - I|$ entries of each matrix, (2, 3, m) (a view into the scratch)."""
+    m = s.m
+    if s.cells is not None:
+        r.reshape(m, 9).T.take(_ENTRIES, axis=0, out=s.zf, mode="wrap")
+    else:
+        # The same rows in four copies, without the transposed copy of the block that take()
+        # makes (a fifth of the scratch).
+        z, zf = s.z, s.zf
+        np.copyto(z[:, 0:3], r.transpose(1, 2, 0))
+        np.copyto(z[:, 3:5], z[:, 0:2])
+        np.copyto(zf[15:17], zf[2:6:3])
+        np.copyto(zf[19], zf[1])
+    # The six distinct entries of R^T R - I, dot products of columns summed over the rows in
+    # order: gram[0, j] = |c_j|^2 - 1 and gram[1, j] = c_j . c_(j+1).
+    gram: NDArray[np.float64] = s.gram
+    prod = s.prod
+    np.multiply(s.gram_left, s.gram_right, out=prod)
+    np.add(gram, prod[1], out=gram)
+    np.add(gram, prod[2], out=gram)
+    np.subtract(gram[0], s.one64, out=gram[0])
+    np.abs(gram, out=gram)
+    return gram
 
 
 def _check_rotation_block(
-    r: NDArray[np.float64],
-    views: tuple[Any, ...],
-    tol: float,
-    start: int,
-    shape: tuple[int, ...],
+    r: NDArray[np.float64], s: _Scratch, tol: float, start: int, given: NDArray[Any]
 ) -> float:
-    """Raise ValueError unless every matrix of the block is orthogonal with det 1 within tol.
+    """Raise ValueError unless every matrix of the block (its first one ``start`` in the
+    argument ``given`` of `log()`) is finite, orthogonal within tol and has det 1.
 
-    Fills the scratch ``views`` of `_log_scratch()` with the block's entries and its six
-    $|R^T R - I|$ entries; returns the largest of them.
+    Fills the scratch ``s`` with the block's entries and its six $|R^T R - I|$ entries;
+    returns the largest of them.
     """
-    z, prod, gram, cof, tmp = views[:5]
-    np.copyto(z[:, 0:3], r.transpose(1, 2, 0))
-    np.copyto(z[:, 3:5], z[:, 0:2])
-    np.copyto(views[6][17], z[0, 2])
-    # The six distinct entries of R^T R - I, dot products of columns summed over the rows in
-    # order: gram[0, j] = |c_j|^2 - 1 and gram[1, j] = c_j . c_(j+1).
-    for d in (0, 1):
-        np.multiply(z[0, 0:3], z[0, d : d + 3], out=gram[d])
-        for i in (1, 2):
-            np.multiply(z[i, 0:3], z[i, d : d + 3], out=prod)
-            np.add(gram[d], prod, out=gram[d])
-    np.subtract(gram[0], 1.0, out=gram[0])
-    # |R^T R - I| stays in the scratch for the sign test of _log_near_pi.
-    np.abs(gram, out=gram)
-    worst = float(gram.max())
+    shape = given.shape[:-2]
+    gram = _gram_entries(r, s)
+    worst = float(np.maximum.reduce(gram, axis=None))
+    if not worst < math.inf:
+        # NaN or inf: refused as such if an entry is not finite.
+        as_real_array(given, "R", trailing=(3, 3))
     if not worst <= tol:
         g = gram.reshape(6, -1)
         i = int(np.argmax(g.max(axis=0)))
@@ -271,16 +396,13 @@ def _check_rotation_block(
         )
         raise ValueError(msg)
     # Orthogonal within tol, so det R is +-1 within about 2 tol: its sign separates rotations
-    # from reflections. det R = sum_j R_0j C_j, C_j = R_1(j+1) R_2(j+2) - R_1(j+2) R_2(j+1).
-    np.multiply(z[1, 1:4], z[2, 2:5], out=cof)
-    np.multiply(z[1, 2:5], z[2, 1:4], out=tmp)
-    np.subtract(cof, tmp, out=cof)
-    np.multiply(cof, z[0, 0:3], out=cof)
-    det = tmp[0]
-    np.add(cof[0], cof[1], out=det)
-    np.add(det, cof[2], out=det)
-    low = float(det.min())
-    if not low > 0.5:
+    # from reflections. (Over the products, and over gram, no longer needed.)
+    q, det = s.q, s.det
+    np.multiply(s.u, s.v, out=q)
+    np.subtract(q[0], q[1], out=q[0])
+    np.multiply(q[0], s.z[0, 0:3], out=q[0])
+    np.add.reduce(q[0], axis=0, out=det)
+    if not float(np.minimum.reduce(det)) > 0.5:
         i = int(np.argmin(det))
         msg = (
             f"R must be a rotation (det R = +1); got det R = {float(det[i]):.6g}"
@@ -291,154 +413,160 @@ def _check_rotation_block(
 
 
 def _log_block(
-    r: NDArray[np.float64],
-    views: tuple[Any, ...],
-    out: NDArray[np.floating[Any]],
-    gram_max: float,
+    r: NDArray[np.float64], s: _Scratch, out: NDArray[np.floating[Any]], gram_max: float
 ) -> None:
     """out = the principal rotation vectors of an (m, 3, 3) block of ``float64`` rotations.
 
-    ``views`` is the scratch of `_log_scratch()` as `_check_rotation_block()` left it: the
-    block's entries as rows, and the six $|R^T R - I|$ entries of each matrix, which bound
-    how far R is from a rotation (``gram_max`` their largest value in the block). Evaluated
-    in ``_WIDE`` (see `log()`): the entries are widened as the ufuncs read them, and each
-    component is rounded once, on the way into ``out``.
+    ``s`` is the scratch as `_check_rotation_block()` left it: the block's entries as rows,
+    and the six $|R^T R - I|$ entries of each matrix, which bound how far R is from a
+    rotation (``gram_max`` their largest value in the block). Evaluated in ``_WIDE`` (see
+    `log()`): the entries are widened as the ufuncs read them, and each component is rounded
+    once, on the way into ``out``.
     """
-    z, buf = views[0], views[5]
-    a0, a1, a2, t, sn, phi, f = buf
-    wide = buf.dtype
+    a, t, sn, phi, f = s.a, s.t, s.sn, s.phi, s.f
+    wide = s.wide
     # a = vee(R - R^T) = 2 sin(phi) n.
-    np.subtract(z[2, 1], z[1, 2], out=a0, dtype=wide)
-    np.subtract(z[0, 2], z[2, 0], out=a1, dtype=wide)
-    np.subtract(z[1, 0], z[0, 1], out=a2, dtype=wide)
+    np.subtract(s.x, s.y, out=a, dtype=wide)
     # t = tr R - 1 = 2 cos(phi). In long double the three float64 diagonal entries add up with
     # errors of order 2^-64; where long double is float64 itself, t is summed as
     # 2 + sum (R_ii - 1) instead: each R_ii - 1 is exact (Sterbenz) for R_ii >= 1/2, so the
     # trace's rounding is then that of 1 - cos(phi), not of 3.
     if _WIDE_IS_WIDER:
-        np.add(z[0, 0], z[1, 1], out=t, dtype=wide)
-        np.add(t, z[2, 2], out=t)
-        np.subtract(t, 1.0, out=t)
+        np.add.reduce(s.diag, axis=0, dtype=wide, out=t, initial=-1.0)
     else:
-        np.subtract(z[0, 0], 1.0, out=t, dtype=wide)
-        np.subtract(z[1, 1], 1.0, out=f, dtype=wide)
-        np.add(t, f, out=t)
-        np.subtract(z[2, 2], 1.0, out=f, dtype=wide)
-        np.add(t, f, out=t)
-        np.add(t, 2.0, out=t)
-    np.multiply(a0, a0, out=sn)
-    np.multiply(a1, a1, out=f)
-    np.add(sn, f, out=sn)
-    np.multiply(a2, a2, out=f)
-    np.add(sn, f, out=sn)
+        np.subtract(s.diag, s.one, out=s.trace_tmp, dtype=wide)
+        np.add.reduce(s.trace_tmp, axis=0, out=t)
+        np.add(t, s.two, out=t)
+    np.multiply(a, a, out=s.sq)
+    np.add.reduce(s.sq, axis=0, out=sn, initial=s.tiny)
     np.sqrt(sn, out=sn)
     # atan2 of (2 sin, 2 cos): accurate at 0 and at pi, unlike arccos of the trace.
     np.arctan2(sn, t, out=phi)
     np.divide(phi, sn, out=f)
-    # Small angles (sin(phi) < 1/2 with cos(phi) > 0): without the trace, see _ASIN_S.
-    # (nonzero() of a 1-d mask: np.flatnonzero's wrappers cost more than the search.)
-    small = ((sn < 2.0 * _ASIN_S) & (t > 0.0)).nonzero()[0]
-    if small.size:
-        f[small], phi[small] = _small_angle_factor(sn[small])
-    np.multiply(a0, f, out=out[:, 0])
-    np.multiply(a1, f, out=out[:, 1])
-    np.multiply(a2, f, out=out[:, 2])
-    near = (t < 2.0 * _NEAR_PI_COS).nonzero()[0]
-    if near.size:
-        out[near] = _log_near_pi(r, views, near, phi.take(near), t.take(near), gram_max=gram_max).T
+    dense = s.cells is not None
+    # The least angle and trace say whether any row needs the branches below.
+    least_phi, least_t = np.minimum.reduce(s.phi_t, axis=1)
+    # Small angles: without the trace, see _SMALL_ANGLE.
+    if least_phi < _SMALL_ANGLE:
+        small = phi < s.small
+        if dense:
+            np.copyto(f, _small_angle_factor(sn, s), where=small)
+        else:
+            rows = small.nonzero()[0]
+            f[rows] = _small_angle_factor(sn.take(rows), s)
+    np.multiply(a, f, out=out.T)
+    if least_t < _NEAR_PI_TRACE:
+        near = t < s.near_pi
+        if dense:
+            entries = (s.diag, s.x, s.y)
+            v = _near_pi(entries, a, t, phi, s, rows=None, valid=near, r=r, gram_max=gram_max)
+            np.copyto(out.T, v, where=near, casting="same_kind")
+        else:
+            rows = near.nonzero()[0]
+            entries = (s.diag.take(rows, axis=1), s.x.take(rows, axis=1), s.y.take(rows, axis=1))
+            a_, t_, phi_ = a.take(rows, axis=1), t.take(rows), phi.take(rows)
+            v = _near_pi(entries, a_, t_, phi_, s, rows=rows, valid=None, r=r, gram_max=gram_max)
+            out[rows] = v.T
 
 
-def _small_angle_factor(
-    sn: NDArray[np.floating[Any]],
-) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
-    """(phi/(2 sin phi), phi) from sn = 2 sin(phi) < 1 for phi < pi/6, without the trace."""
-    s = 0.5 * sn
-    x = s * s
-    f = np.full_like(s, _ASIN_COEFFS[-1])
+def _small_angle_factor(sn: NDArray[np.floating[Any]], s: _Scratch) -> NDArray[np.floating[Any]]:
+    """phi/(2 sin phi) from sn = 2 sin(phi) < 1 for phi < pi/6, without the trace."""
+    half = 0.5 * sn
+    if _WIDE_IS_WIDER:
+        factor: NDArray[np.floating[Any]] = np.arcsin(half) / sn
+        return factor
+    x = half * half
+    f = np.full_like(half, _ASIN_COEFFS[-1])
     for coeff in _ASIN_COEFFS[-2::-1]:
         f *= x
         f += coeff
-    mid = s >= _SERIES_S
+    mid = half >= _SERIES_S
     if mid.any():
-        f[mid] = np.arcsin(s[mid]) / sn[mid]
-    return f, f * sn
+        f[mid] = np.arcsin(half[mid]) / sn[mid]
+    return f
 
 
-# Column k of the symmetric part as rows of (d_0, d_1, d_2, s_01, s_12, s_02).
-_NEAR_PI_COLUMNS = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2]]).T
-# Rows of the scratch zf of `_log_scratch()`: the diagonal, then (R_01, R_12, R_20), then
-# (R_10, R_21, R_02).
-_NEAR_PI_ENTRIES = np.array([0, 6, 12, 1, 7, 13, 5, 11, 17])
-
-
-def _log_near_pi(
-    r: NDArray[np.float64],
-    views: tuple[Any, ...],
-    near: NDArray[np.intp],
-    phi: NDArray[np.floating[Any]],
+def _near_pi(
+    entries: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]],
+    a: NDArray[np.floating[Any]],
     t: NDArray[np.floating[Any]],
+    phi: NDArray[np.floating[Any]],
+    s: _Scratch,
     *,
+    rows: NDArray[np.intp] | None,
+    valid: NDArray[np.bool_] | None,
+    r: NDArray[np.float64],
     gram_max: float,
 ) -> NDArray[np.floating[Any]]:
-    """Rotation vectors, as (3, k) rows, of the matrices ``near`` of the block, where
-    cos(phi) < -1/2, from the symmetric part (eq:log-near-pi).
+    r"""Rotation vectors, as (3, k) rows, where cos(phi) < -1/2, from the symmetric part
+    (eq:log-near-pi).
 
-    ``views`` is the block's scratch after `_log_block()` (its entries, the six $|R^T R - I|$
-    entries of each matrix, a = vee(R - R^T) in the first three wide rows), ``phi`` and
-    ``t`` = tr R - 1 the rows ``near`` of the angle and the trace, ``gram_max`` the largest
-    $|R^T R - I|$ entry of the block. Every matrix takes the same operations in any batch.
+    The arguments are k columns of the block's rows: ``entries`` = the diagonal,
+    (R_21, R_02, R_10) and (R_12, R_20, R_01), a = vee(R - R^T), ``t`` = tr R - 1 and the
+    angle; ``rows``
+    are their rows in the block (None: all of them, of which only those ``valid`` are wanted),
+    ``r`` the block and ``gram_max`` its largest $|R^T R - I|$ entry. Every matrix takes the
+    same operations in any batch.
     """
-    n = _near_pi_column(views[6], near, t)
-    a = views[5][0:3].take(near, axis=1)
+    diag, x, y = entries
+    wide = t.dtype
+    count = t.shape[0]
+    # Twice (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T: the diagonal 2 R_ii - t and the
+    # sums s_12, s_02, s_01 (the factors 2 are exact and cancel in n, so they are never undone).
+    sym = np.empty((6, count), dtype=wide)
+    np.add(diag, diag, out=sym[0:3], dtype=wide)
+    np.subtract(sym[0:3], t, out=sym[0:3])
+    np.add(x, y, out=sym[3:6], dtype=wide)
+    # The column k of the largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no
+    # cancellation (the first of equal ones).
+    if s.cells is not None and rows is None:
+        columns, offsets = s.cells
+    else:
+        columns, offsets = _NEAR_PI_COLUMNS * count, np.arange(count)
+    cells = columns.take(sym[0:3].argmax(axis=0), axis=1)
+    cells += offsets
+    n = sym.take(cells)
     # n is the direction of that column: divided by the column's own norm, n is a unit vector
-    # to long double's rounding even where R is orthogonal only to a few eps (dividing by
-    # sqrt(d_k (1 - cos phi)) instead, equal in exact arithmetic, left |n| off by up to an
-    # eps, which near pi moved exp(log R) by up to 1.25 eps more).
-    np.divide(n, np.sqrt(np.add.reduce(n * n, axis=0)), out=n)
+    # to long double's rounding even where R is orthogonal only to a few eps. (The products
+    # go over sym, no longer needed.)
+    products, norm = sym[0:3], sym[3]
+    np.multiply(n, n, out=products)
+    np.add.reduce(products, axis=0, out=norm)
+    np.sqrt(norm, out=norm)
+    np.divide(n, norm, out=n)
     # The sign: n . a >= 0 with a = vee(R - R^T) = 2 sin(phi) n. When n . a is within what the
     # non-orthogonality E = R^T R - I of R could move it (|vee(RE - (RE)^T)|/2 <= 3 sqrt(3)
     # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
     # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
-    dot = np.add.reduce(a * n, axis=0)
-    sign = np.where(dot < 0, -1.0, 1.0)
+    np.multiply(a, n, out=products)
+    dot = np.add.reduce(products, axis=0)
+    # phi with the sign of dot, +phi for dot = -0 (an exact half turn, whose a is zero).
+    dot += s.zero
+    sphi = np.copysign(phi, dot)
     # The bound of each matrix, 8 (max |E| + 4 eps), only where |dot| is below the largest it
     # can be (rare): the maximum over the six entries costs more than the rest of this branch.
-    doubt = (np.abs(dot) <= 8.0 * (gram_max + 4.0 * _EPS)).nonzero()[0]
-    if doubt.size:
-        gram = views[2].reshape(6, -1)
-        bound = 8.0 * (gram[:, near[doubt]].max(axis=0) + 4.0 * _EPS)
-        doubt = doubt[np.abs(dot[doubt]) <= bound]
+    np.abs(dot, out=dot)
+    limit = 8.0 * (gram_max + 4.0 * _EPS)
+    wanted = True if valid is None else valid
+    if np.minimum.reduce(dot, where=wanted, initial=math.inf) <= limit:
+        doubt = dot <= limit
+        if valid is not None:
+            doubt &= valid
+        cols = doubt.nonzero()[0]
+        block_rows = cols if rows is None else rows[cols]
+        # The entries of R^T R - I of these matrices again, as the check found them.
+        gram = _gram_entries(r[block_rows], _Scratch(len(block_rows), s.wide.type))
+        bound = 8.0 * (gram.reshape(6, -1).max(axis=0) + 4.0 * _EPS)
         # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest
         # rotation, so its sign is the convention +1 without the exact computation.
-        doubt = doubt[(a[:, doubt] != 0).any(axis=0)]
-    if doubt.size:
-        sign[doubt] = _nearest_skew_signs(r[near[doubt]], n[:, doubt].T.astype(np.float64))
-    n *= phi * sign
-    return n
-
-
-def _near_pi_column(
-    zf: NDArray[np.float64], near: NDArray[np.intp], t: NDArray[np.floating[Any]]
-) -> NDArray[np.floating[Any]]:
-    r"""For the matrices ``near`` of the block whose entries are the rows of ``zf`` (see
-    `_log_scratch()`), the column of $R + R^T - 2\cos\phi\, I = 2(1 - \cos\phi)\,\mathbf
-    n\mathbf n^T$ with the largest diagonal entry, as (3, k) rows; ``t`` = tr R - 1."""
-    # The diagonal, (R_01, R_12, R_20) and their transposes (R_10, R_21, R_02).
-    zk = zf[np.ix_(_NEAR_PI_ENTRIES, near)]
-    # Twice the diagonal of (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T, and twice its other
-    # entries: the factors 2 are exact and cancel in n, so they are never applied.
-    count = len(near)
-    sym = np.empty((6, count), dtype=t.dtype)
-    np.multiply(zk[0:3], 2.0, out=zk[0:3])
-    np.subtract(zk[0:3], t, out=sym[0:3])
-    np.add(zk[3:6], zk[6:9], out=sym[3:6])
-    # The column k of the largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no
-    # cancellation (the first of equal ones).
-    cells = _NEAR_PI_COLUMNS.take(np.argmax(sym[0:3], axis=0), axis=1)
-    cells *= count
-    cells += np.arange(count)
-    column: NDArray[np.floating[Any]] = sym.take(cells)
-    return column
+        keep = (dot[cols] <= bound) & (a[:, cols] != 0).any(axis=0)
+        cols, block_rows = cols[keep], block_rows[keep]
+        if cols.size:
+            sign = _nearest_skew_signs(r[block_rows], n[:, cols].T.astype(np.float64))
+            sphi[cols] = phi[cols] * sign
+    n *= sphi
+    vectors: NDArray[np.floating[Any]] = n
+    return vectors
 
 
 # Dekker's splitting constant 2^27 + 1: x = hi + lo with hi and lo of 26 bits each, so that
