@@ -68,9 +68,9 @@ _BLOCK_MAX = 4096
 # ufunc call costs more than its arithmetic.
 _DENSE = 64
 _BUFSIZE = 1024
-# Scratch of up to this many matrices is kept (per thread) for the next call of the same
-# size: building its views costs more than the arithmetic of a small batch.
-_KEEP = 256
+# Scratch of up to this many matrices (360 kB) is kept (per thread) for the next call of the
+# same size: building its views costs more than the arithmetic of a small batch.
+_KEEP = _BLOCK
 _kept = threading.local()
 _ATOL: dict[np.dtype[Any], float] = {}
 
@@ -293,20 +293,19 @@ class _Scratch:
     )
 
     def __init__(self, m: int, wide: type[np.floating[Any]]) -> None:
-        as_strided = np.lib.stride_tricks.as_strided
         self.m, self.wide = m, np.dtype(wide)
         self.zf = zf = np.empty((20, m))
         z = zf[0:15].reshape(3, 5, m)
-        step = zf.strides[1]
+        step = zf.itemsize
         self.z = z
         self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
         # Columns j and j + d (d = 0, 1) of each row: gram[d, j] = sum_i R_ij R_i(j+d).
         self.gram_left = z[:, None, 0:3]
-        self.gram_right = as_strided(z, (3, 2, 3, m), (5 * m * step, m * step, m * step, step))
+        self.gram_right = _strided(zf, 0, (3, 2, 3, m), (5 * m * step, m * step, m * step, step))
         # det R = sum_j R_0j (R_1(j+1) R_2(j+2) - R_1(j+2) R_2(j+1)): u = (R_1(j+1), R_1(j+2))
         # and v = (R_2(j+2), R_2(j+1)) over j.
-        self.u = as_strided(z[1, 1:], (2, 3, m), (m * step, m * step, step))
-        self.v = as_strided(z[2, 2:], (2, 3, m), (-m * step, m * step, step))
+        self.u = _strided(zf, 6 * m * step, (2, 3, m), (m * step, m * step, step))
+        self.v = _strided(zf, 12 * m * step, (2, 3, m), (-m * step, m * step, step))
         # The wide rows: a = vee(R - R^T), phi, t = tr R - 1, sn = |a|, f, and the squares of
         # a over f (which is written after them).
         buf = np.empty((9, m), dtype=wide)
@@ -325,11 +324,20 @@ class _Scratch:
         self.gram = self.prod[0]
         self.q = self.prod.reshape(-1)[: 6 * m].reshape(2, 3, m)
         self.det = self.prod.reshape(-1)[6 * m : 7 * m]
-        self.one, self.two = np.array(1.0, dtype=wide), np.array(2.0, dtype=wide)
-        self.zero, self.one64 = np.array(0.0, dtype=wide), np.array(1.0)
-        self.small = np.array(_SMALL_ANGLE, dtype=wide)
-        self.near_pi = np.array(_NEAR_PI_TRACE, dtype=wide)
+        kept = getattr(_kept, "constants", None)
+        if kept is None or kept[0].dtype != self.wide:
+            values = (1.0, 2.0, 0.0, _SMALL_ANGLE, _NEAR_PI_TRACE)
+            kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
+        self.one, self.two, self.zero, self.small, self.near_pi, self.one64 = kept
         self.cells = (_NEAR_PI_COLUMNS * m, np.arange(m)) if m <= _DENSE else None
+
+
+def _strided(
+    base: NDArray[np.float64], offset: int, shape: tuple[int, ...], strides: tuple[int, ...]
+) -> NDArray[np.float64]:
+    """A view of base's memory (as numpy.lib.stride_tricks.as_strided, at a tenth of its cost)."""
+    view: NDArray[np.float64] = np.ndarray(shape, base.dtype, base, offset, strides)
+    return view
 
 
 def _log_scratch(m: int) -> _Scratch:
@@ -547,8 +555,9 @@ def _near_pi(
     # can be (rare): the maximum over the six entries costs more than the rest of this branch.
     np.abs(dot, out=dot)
     limit = 8.0 * (gram_max + 4.0 * _EPS)
-    wanted = True if valid is None else valid
-    if np.minimum.reduce(dot, where=wanted, initial=math.inf) <= limit:
+    # (fmin: the rows that are not wanted, in a block that runs this on all its rows, may be
+    # NaN.)
+    if np.fmin.reduce(dot) <= limit:
         doubt = dot <= limit
         if valid is not None:
             doubt &= valid
