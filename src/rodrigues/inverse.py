@@ -127,14 +127,15 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
 
     For $\cos\phi \ge -1/2$ the vector is $\boldsymbol\omega = \frac{\phi}{2\sin\phi}\,\mathbf a$
     (\eqref{eq:log-axis}). Below $\phi = \pi/6$ the factor is computed from
-    $s = \sin\phi = \|\mathbf a\|/2$ alone, as $\arcsin(s)/(2s)$, and for $s < 1/16$ from its
-    Taylor series $\frac12(1 + s^2/6 + 3s^4/40 + \dots)$ (8 terms): it is then $1/2$ plus a
-    small correction, correct to half a rounding error, it never divides by a tiny or
-    underflowed norm (tiny angles, down to the subnormals, come out to rounding), and it does
-    not use the trace, whose rounding is large relative to $1 - \cos\phi$ at small angles.
-    (Where ``longdouble`` is ``float64`` itself, the trace is summed as
-    $2 + \sum_i (R_{ii} - 1)$, exact differences for $R_{ii} \ge 1/2$, so that its rounding
-    is that of $1 - \cos\phi$.)
+    $s = \sin\phi = \|\mathbf a\|/2$ alone, as $\arcsin(s)/(2s)$: it does not use the
+    trace, whose rounding is large relative to $1 - \cos\phi$ at small angles, and in
+    ``longdouble`` (whose range holds the squares of the smallest ``float64`` differences)
+    it is $1/2$ plus a small correction, correct to far below a ``float64`` rounding, down to
+    the subnormals (tiny angles come out to rounding). Where ``longdouble`` is ``float64``
+    itself, the factor is summed from its Taylor series
+    $\frac12(1 + s^2/6 + 3s^4/40 + \dots)$ (8 terms) for $s < 1/16$, which never divides by
+    a tiny or underflowed norm, and the trace is summed as $2 + \sum_i (R_{ii} - 1)$, exact
+    differences for $R_{ii} \ge 1/2$, so that its rounding is that of $1 - \cos\phi$.
 
     All of this is evaluated in ``numpy.longdouble`` (64-bit significand on x86-64 Linux), and
     each component of $\boldsymbol\omega$ is rounded to ``float64`` once: the skew part,
@@ -176,7 +177,8 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     matrix alone and in any batch, so ``log(R)`` and ``log(R[None])[0]`` are the same bits.
     Batches are evaluated in blocks of a tenth of the batch (from 1024 to 4096 matrices)
     with preallocated buffers, so that the temporary memory stays below about twice the
-    output. At a half turn the sign test needs the nearest rotation's skew part, which is of
+    output; the branches for small angles and half turns run only where a row of the block
+    needs them. At a half turn the sign test needs the nearest rotation's skew part, which is of
     the size of a rounding error: it is evaluated in double-double arithmetic, so that exact
     half turns cost a small multiple of other rotations, and exact rational arithmetic is
     left to the (practically never seen) cases that double-double cannot decide.
@@ -217,7 +219,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         # Ufuncs that widen float64 operands buffer them, up to numpy's buffer size (8192)
         # elements each: smaller buffers keep those copies below a third of a large block's
         # scratch. (Set inside errstate, which since numpy 2 also scopes the buffer size.)
-        bufsize = np.setbufsize(_BUFSIZE) if block > _DENSE else None
+        bufsize = np.setbufsize(_BUFSIZE) if block >= _BLOCK else None
         try:
             for first in range(0, n, block):
                 # The last block ends at n, overlapping the one before rather than being
@@ -356,11 +358,11 @@ def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
     """Fill the scratch ``s`` with the entries of the (m, 3, 3) block ``r``; return the six
     $|R^T R - I|$ entries of each matrix, (2, 3, m) (a view into the scratch)."""
     m = s.m
-    if s.cells is not None:
+    if m < _BLOCK:
         r.reshape(m, 9).T.take(_ENTRIES, axis=0, out=s.zf, mode="wrap")
     else:
         # The same rows in four copies, without the transposed copy of the block that take()
-        # makes (a fifth of the scratch).
+        # makes (a fifth of the scratch), where the memory a batch takes is bounded.
         z, zf = s.z, s.zf
         np.copyto(z[:, 0:3], r.transpose(1, 2, 0))
         np.copyto(z[:, 3:5], z[:, 0:2])
