@@ -290,7 +290,6 @@ class _Scratch:
         "x",
         "y",
         "z",
-        "zero",
         "zf",
     )
 
@@ -328,9 +327,9 @@ class _Scratch:
         self.det = self.prod.reshape(-1)[6 * m : 7 * m]
         kept = getattr(_kept, "constants", None)
         if kept is None or kept[0].dtype != self.wide:
-            values = (1.0, 2.0, 0.0, _SMALL_ANGLE, _NEAR_PI_TRACE)
+            values = (1.0, 2.0, _SMALL_ANGLE, _NEAR_PI_TRACE)
             kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
-        self.one, self.two, self.zero, self.small, self.near_pi, self.one64 = kept
+        self.one, self.two, self.small, self.near_pi, self.one64 = kept
         self.cells = (_NEAR_PI_COLUMNS * m, np.arange(m)) if m <= _DENSE else None
 
 
@@ -549,9 +548,9 @@ def _near_pi(
     # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
     # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
     np.multiply(a, n, out=products)
-    dot = np.add.reduce(products, axis=0)
-    # phi with the sign of dot, +phi for dot = -0 (an exact half turn, whose a is zero).
-    dot += s.zero
+    # Summed from +0, so that an exact half turn (a = 0, the terms -0 or +0) has dot = +0.
+    dot = np.add.reduce(products, axis=0, initial=0.0)
+    # phi with the sign of dot.
     sphi = np.copysign(phi, dot)
     # The bound of each matrix, 8 (max |E| + 4 eps), only where |dot| is below the largest it
     # can be (rare): the maximum over the six entries costs more than the rest of this branch.
