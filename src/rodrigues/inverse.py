@@ -252,7 +252,11 @@ def _where(flat_index: int, shape: tuple[int, ...]) -> str:
 # slices, and rows 15, 16 and 19 hold R_02, R_10 and R_01 again, so that rows 14, 15, 16 =
 # (R_21, R_02, R_10) and rows 7, 13, 19 = (R_12, R_20, R_01) are slices too (17 and 18 fill).
 _ENTRIES = np.array([3 * i + j % 3 for i in range(3) for j in range(5)] + [2, 3, 0, 0, 1])
-# The column k of the symmetric part, as rows of (d_0, d_1, d_2, s_12, s_02, s_01).
+# In blocks of up to _DENSE matrices, rows 20 to 28 hold (R_21, R_02, R_10), (R_12, R_20, R_01)
+# and the diagonal once more, copied into long double in one call: ufunc calls that widen
+# their operands themselves cost several times more than the copy.
+_ENTRIES_DENSE = np.concatenate([_ENTRIES, [7, 2, 3, 5, 6, 1, 0, 4, 8]])
+# Column k of the symmetric part (row k here), as rows of (d_0, d_1, d_2, s_12, s_02, s_01).
 _NEAR_PI_COLUMNS = np.array([[0, 5, 4], [5, 1, 3], [4, 3, 2]])
 
 
@@ -262,9 +266,9 @@ class _Scratch:
 
     __slots__ = (
         "a",
-        "cells",
         "det",
         "diag",
+        "entries",
         "f",
         "gram",
         "gram_left",
@@ -287,6 +291,7 @@ class _Scratch:
         "u",
         "v",
         "wide",
+        "wide_entries",
         "x",
         "y",
         "z",
@@ -295,11 +300,18 @@ class _Scratch:
 
     def __init__(self, m: int, wide: type[np.floating[Any]]) -> None:
         self.m, self.wide = m, np.dtype(wide)
-        self.zf = zf = np.empty((20, m))
+        dense = m <= _DENSE
+        self.entries = _ENTRIES_DENSE if dense else _ENTRIES
+        self.zf = zf = np.empty((len(self.entries), m))
         z = zf[0:15].reshape(3, 5, m)
         step = zf.itemsize
         self.z = z
-        self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
+        self.wide_entries: NDArray[np.floating[Any]] | None = None
+        if dense:
+            self.wide_entries = np.empty((9, m), dtype=wide)
+            self.x, self.y, self.diag = self.wide_entries.reshape(3, 3, m)
+        else:
+            self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
         # Columns j and j + d (d = 0, 1) of each row: gram[d, j] = sum_i R_ij R_i(j+d).
         self.gram_left = z[:, None, 0:3]
         self.gram_right = _strided(zf, 0, (3, 2, 3, m), (5 * m * step, m * step, m * step, step))
@@ -330,7 +342,6 @@ class _Scratch:
             values = (1.0, 2.0, _SMALL_ANGLE, _NEAR_PI_TRACE)
             kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
         self.one, self.two, self.small, self.near_pi, self.one64 = kept
-        self.cells = (_NEAR_PI_COLUMNS * m, np.arange(m)) if m <= _DENSE else None
 
 
 def _strided(
@@ -358,7 +369,9 @@ def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
     $|R^T R - I|$ entries of each matrix, (2, 3, m) (a view into the scratch)."""
     m = s.m
     if m < _BLOCK:
-        r.reshape(m, 9).T.take(_ENTRIES, axis=0, out=s.zf, mode="wrap")
+        r.reshape(m, 9).T.take(s.entries, axis=0, out=s.zf, mode="wrap")
+        if s.wide_entries is not None:
+            np.copyto(s.wide_entries, s.zf[20:29])
     else:
         # The same rows in four copies, without the transposed copy of the block that take()
         # makes (a fifth of the scratch), where the memory a batch takes is bounded.
@@ -452,7 +465,7 @@ def _log_block(
     # atan2 of (2 sin, 2 cos): accurate at 0 and at pi, unlike arccos of the trace.
     np.arctan2(sn, t, out=phi)
     np.divide(phi, sn, out=f)
-    dense = s.cells is not None
+    dense = s.wide_entries is not None
     # The least angle and trace say whether any row needs the branches below.
     least_phi, least_t = np.minimum.reduce(s.phi_t, axis=1)
     # Small angles: without the trace, see _SMALL_ANGLE.
@@ -467,14 +480,24 @@ def _log_block(
     if least_t < _NEAR_PI_TRACE:
         near = t < s.near_pi
         if dense:
-            entries = (s.diag, s.x, s.y)
-            v = _near_pi(entries, a, t, phi, s, rows=None, valid=near, r=r, gram_max=gram_max)
+            entries = [s.diag, s.x, s.y]
+            v = _near_pi(entries, a, t, phi, rows=None, valid=near, r=r, gram_max=gram_max)
             np.copyto(out.T, v, where=near, casting="same_kind")
         else:
             rows = near.nonzero()[0]
-            entries = (s.diag.take(rows, axis=1), s.x.take(rows, axis=1), s.y.take(rows, axis=1))
             a_, t_, phi_ = a.take(rows, axis=1), t.take(rows), phi.take(rows)
-            v = _near_pi(entries, a_, t_, phi_, s, rows=rows, valid=None, r=r, gram_max=gram_max)
+            # (The entries' copies are the callee's alone, freed as soon as it is done with
+            # them.)
+            v = _near_pi(
+                [s.diag.take(rows, axis=1), s.x.take(rows, axis=1), s.y.take(rows, axis=1)],
+                a_,
+                t_,
+                phi_,
+                rows=rows,
+                valid=None,
+                r=r,
+                gram_max=gram_max,
+            )
             out[rows] = v.T
 
 
@@ -496,11 +519,10 @@ def _small_angle_factor(sn: NDArray[np.floating[Any]], s: _Scratch) -> NDArray[n
 
 
 def _near_pi(
-    entries: tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]],
+    entries: list[NDArray[np.floating[Any]]],
     a: NDArray[np.floating[Any]],
     t: NDArray[np.floating[Any]],
     phi: NDArray[np.floating[Any]],
-    s: _Scratch,
     *,
     rows: NDArray[np.intp] | None,
     valid: NDArray[np.bool_] | None,
@@ -510,70 +532,65 @@ def _near_pi(
     r"""Rotation vectors, as (3, k) rows, where cos(phi) < -1/2, from the symmetric part
     (eq:log-near-pi).
 
-    The arguments are k columns of the block's rows: ``entries`` = the diagonal,
-    (R_21, R_02, R_10) and (R_12, R_20, R_01), a = vee(R - R^T), ``t`` = tr R - 1 and the
-    angle; ``rows``
-    are their rows in the block (None: all of them, of which only those ``valid`` are wanted),
-    ``r`` the block and ``gram_max`` its largest $|R^T R - I|$ entry. Every matrix takes the
-    same operations in any batch.
+    The arguments are k columns of the block's rows: ``entries`` = [the diagonal,
+    (R_21, R_02, R_10), (R_12, R_20, R_01)] (a list, emptied once read), a = vee(R - R^T),
+    ``t`` = tr R - 1 and the angle; ``rows`` are their rows in the block (None: all of them, of which only those
+    ``valid`` are wanted), ``r`` the block and ``gram_max`` its largest $|R^T R - I|$ entry.
+    Every matrix takes the same operations in any batch.
     """
-    diag, x, y = entries
     wide = t.dtype
-    count = t.shape[0]
     # Twice (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T: the diagonal 2 R_ii - t and the
     # sums s_12, s_02, s_01 (the factors 2 are exact and cancel in n, so they are never undone).
-    sym = np.empty((6, count), dtype=wide)
-    np.add(diag, diag, out=sym[0:3], dtype=wide)
+    sym = np.empty((6, t.shape[0]), dtype=wide)
+    np.add(entries[0], entries[0], out=sym[0:3], dtype=wide)
     np.subtract(sym[0:3], t, out=sym[0:3])
-    np.add(x, y, out=sym[3:6], dtype=wide)
+    np.add(entries[1], entries[2], out=sym[3:6], dtype=wide)
+    entries.clear()
     # The column k of the largest diagonal entry (1 - cos phi) n_k^2 >= (1 - cos phi)/3: no
-    # cancellation (the first of equal ones).
-    if s.cells is not None and rows is None:
-        columns, offsets = s.cells
-    else:
-        columns, offsets = _NEAR_PI_COLUMNS * count, np.arange(count)
-    cells = columns.take(sym[0:3].argmax(axis=0), axis=1)
-    cells += offsets
-    n = sym.take(cells)
-    # n is the direction of that column: divided by the column's own norm, n is a unit vector
-    # to long double's rounding even where R is orthogonal only to a few eps. (The products
-    # go over sym, no longer needed.)
+    # cancellation (the first of equal ones). Its direction is n.
+    n = sym[0:3].argmax(axis=0).choose(sym.take(_NEAR_PI_COLUMNS, axis=0))
+    # Its norm, and n . a: the products go over sym, no longer needed.
     products, norm = sym[0:3], sym[3]
     np.multiply(n, n, out=products)
-    np.add.reduce(products, axis=0, out=norm)
+    np.add(products[0], products[1], out=norm)
+    np.add(norm, products[2], out=norm)
     np.sqrt(norm, out=norm)
-    np.divide(n, norm, out=n)
+    np.multiply(a, n, out=products)
+    dot = np.add(products[0], products[1])
+    np.add(dot, products[2], out=dot)
     # The sign: n . a >= 0 with a = vee(R - R^T) = 2 sin(phi) n. When n . a is within what the
     # non-orthogonality E = R^T R - I of R could move it (|vee(RE - (RE)^T)|/2 <= 3 sqrt(3)
     # max|E|, plus the rounding of E itself), the sign is taken from the skew part of the
     # rotation nearest to R instead, computed exactly (see _nearest_skew_sign).
-    np.multiply(a, n, out=products)
-    # Summed from +0, so that an exact half turn (a = 0, the terms -0 or +0) has dot = +0.
-    dot = np.add.reduce(products, axis=0, initial=0.0)
-    # phi with the sign of dot.
     sphi = np.copysign(phi, dot)
-    # The bound of each matrix, 8 (max |E| + 4 eps), only where |dot| is below the largest it
-    # can be (rare): the maximum over the six entries costs more than the rest of this branch.
     np.abs(dot, out=dot)
+    # The bound of each matrix, 8 (max |E| + 4 eps) for the unit n, only where |dot| is below
+    # the largest it can be (rare; the norm of the column is below 6): the maximum over the six
+    # entries costs more than the rest of this branch. (fmin: the rows that are not wanted,
+    # in a block that runs this on all its rows, may be NaN.)
     limit = 8.0 * (gram_max + 4.0 * _EPS)
-    # (fmin: the rows that are not wanted, in a block that runs this on all its rows, may be
-    # NaN.)
-    if np.fmin.reduce(dot) <= limit:
+    if np.fmin.reduce(dot) <= 6.0 * limit:
+        dot /= norm
         doubt = dot <= limit
         if valid is not None:
             doubt &= valid
         cols = doubt.nonzero()[0]
         block_rows = cols if rows is None else rows[cols]
         # The entries of R^T R - I of these matrices again, as the check found them.
-        gram = _gram_entries(r[block_rows], _Scratch(len(block_rows), s.wide.type))
+        gram = _gram_entries(r[block_rows], _Scratch(len(block_rows), wide.type))
         bound = 8.0 * (gram.reshape(6, -1).max(axis=0) + 4.0 * _EPS)
-        # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest
-        # rotation, so its sign is the convention +1 without the exact computation.
-        keep = (dot[cols] <= bound) & (a[:, cols] != 0).any(axis=0)
+        keep = dot[cols] <= bound
         cols, block_rows = cols[keep], block_rows[keep]
+        # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest
+        # rotation: its sign is the convention +1, without the exact computation.
+        zero = (a[:, cols] == 0).all(axis=0)
+        sphi[cols[zero]] = phi[cols[zero]]
+        cols, block_rows = cols[~zero], block_rows[~zero]
         if cols.size:
-            sign = _nearest_skew_signs(r[block_rows], n[:, cols].T.astype(np.float64))
-            sphi[cols] = phi[cols] * sign
+            unit = (n[:, cols] / norm[cols]).T.astype(np.float64)
+            sphi[cols] = phi[cols] * _nearest_skew_signs(r[block_rows], unit)
+    # omega = phi n / |n| with the sign.
+    np.divide(sphi, norm, out=sphi)
     n *= sphi
     vectors: NDArray[np.floating[Any]] = n
     return vectors
