@@ -253,9 +253,25 @@ def _where(flat_index: int, shape: tuple[int, ...]) -> str:
 # (R_21, R_02, R_10) and rows 7, 13, 19 = (R_12, R_20, R_01) are slices too (17 and 18 fill).
 _ENTRIES = np.array([3 * i + j % 3 for i in range(3) for j in range(5)] + [2, 3, 0, 0, 1])
 # In blocks of up to _DENSE matrices, rows 20 to 28 hold (R_21, R_02, R_10), (R_12, R_20, R_01)
-# and the diagonal once more, copied into long double in one call: ufunc calls that widen
-# their operands themselves cost several times more than the copy.
-_ENTRIES_DENSE = np.concatenate([_ENTRIES, [7, 2, 3, 5, 6, 1, 0, 4, 8]])
+# and the diagonal once more, copied into long double in one call, and rows 29 on the operands
+# of the check's products as contiguous arrays (the views of the rows 0 to 14 that larger
+# blocks use in their place): ufunc calls that widen their operands or step through strided
+# views cost two to four times a plain one on small arrays.
+_GRAM_LEFT_ENTRIES = [3 * i + j for i in range(3) for _ in range(2) for j in range(3)]
+_GRAM_RIGHT_ENTRIES = [3 * i + (d + j) % 3 for i in range(3) for d in range(2) for j in range(3)]
+_DET_ENTRIES = [3 + (1 + p + j) % 3 for p in range(2) for j in range(3)] + [
+    6 + (2 - p + j) % 3 for p in range(2) for j in range(3)
+]
+_ENTRIES_DENSE = np.concatenate(
+    [
+        _ENTRIES,
+        [7, 2, 3, 5, 6, 1, 0, 4, 8],
+        _GRAM_LEFT_ENTRIES,
+        _GRAM_RIGHT_ENTRIES,
+        _DET_ENTRIES,
+        [0, 1, 2],
+    ]
+)
 # Column k of the symmetric part (row k here), as rows of (d_0, d_1, d_2, s_12, s_02, s_01).
 _NEAR_PI_COLUMNS = np.array([[0, 5, 4], [5, 1, 3], [4, 3, 2]])
 
@@ -273,6 +289,7 @@ class _Scratch:
         "gram",
         "gram_left",
         "gram_right",
+        "half",
         "m",
         "near_pi",
         "one",
@@ -281,6 +298,7 @@ class _Scratch:
         "phi_t",
         "prod",
         "q",
+        "row0",
         "small",
         "sn",
         "sq",
@@ -313,12 +331,20 @@ class _Scratch:
         else:
             self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
         # Columns j and j + d (d = 0, 1) of each row: gram[d, j] = sum_i R_ij R_i(j+d).
-        self.gram_left = z[:, None, 0:3]
-        self.gram_right = _strided(zf, 0, (3, 2, 3, m), (5 * m * step, m * step, m * step, step))
         # det R = sum_j R_0j (R_1(j+1) R_2(j+2) - R_1(j+2) R_2(j+1)): u = (R_1(j+1), R_1(j+2))
         # and v = (R_2(j+2), R_2(j+1)) over j.
-        self.u = _strided(zf, 6 * m * step, (2, 3, m), (m * step, m * step, step))
-        self.v = _strided(zf, 12 * m * step, (2, 3, m), (-m * step, m * step, step))
+        if dense:
+            self.gram_left = zf[29:47].reshape(3, 2, 3, m)
+            self.gram_right = zf[47:65].reshape(3, 2, 3, m)
+            self.u, self.v = zf[65:71].reshape(2, 3, m), zf[71:77].reshape(2, 3, m)
+            self.row0 = zf[77:80]
+        else:
+            self.gram_left = z[:, None, 0:3]
+            shape, strides = (3, 2, 3, m), (5 * m * step, m * step, m * step, step)
+            self.gram_right = _strided(zf, 0, shape, strides)
+            self.u = _strided(zf, 6 * m * step, (2, 3, m), (m * step, m * step, step))
+            self.v = _strided(zf, 12 * m * step, (2, 3, m), (-m * step, m * step, step))
+            self.row0 = z[0, 0:3]
         # The wide rows: a = vee(R - R^T), phi, t = tr R - 1, sn = |a|, f, and the squares of
         # a over f (which is written after them).
         buf = np.empty((9, m), dtype=wide)
@@ -339,9 +365,9 @@ class _Scratch:
         self.det = self.prod.reshape(-1)[6 * m : 7 * m]
         kept = getattr(_kept, "constants", None)
         if kept is None or kept[0].dtype != self.wide:
-            values = (1.0, 2.0, _SMALL_ANGLE, _NEAR_PI_TRACE)
+            values = (1.0, 2.0, 0.5, _SMALL_ANGLE, _NEAR_PI_TRACE)
             kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
-        self.one, self.two, self.small, self.near_pi, self.one64 = kept
+        self.one, self.two, self.half, self.small, self.near_pi, self.one64 = kept
 
 
 def _strided(
@@ -422,7 +448,7 @@ def _check_rotation_block(
     q, det = s.q, s.det
     np.multiply(s.u, s.v, out=q)
     np.subtract(q[0], q[1], out=q[0])
-    np.multiply(q[0], s.z[0, 0:3], out=q[0])
+    np.multiply(q[0], s.row0, out=q[0])
     np.add.reduce(q[0], axis=0, out=det)
     if not float(np.minimum.reduce(det)) > 0.5:
         i = int(np.argmin(det))
@@ -503,7 +529,7 @@ def _log_block(
 
 def _small_angle_factor(sn: NDArray[np.floating[Any]], s: _Scratch) -> NDArray[np.floating[Any]]:
     """phi/(2 sin phi) from sn = 2 sin(phi) < 1 for phi < pi/6, without the trace."""
-    half = 0.5 * sn
+    half: NDArray[np.floating[Any]] = np.multiply(sn, s.half)
     if _WIDE_IS_WIDER:
         factor: NDArray[np.floating[Any]] = np.arcsin(half) / sn
         return factor
