@@ -424,8 +424,8 @@ def _check_rotation_block(
     """Raise ValueError unless every matrix of the block (its first one ``start`` in the
     argument ``given`` of `log()`) is finite, orthogonal within tol and has det 1.
 
-    Fills the scratch ``s`` with the block's entries and its six $|R^T R - I|$ entries;
-    returns the largest of them.
+    Fills the scratch ``s`` with the block's entries; returns the largest $|R^T R - I|$
+    entry of the block.
     """
     shape = given.shape[:-2]
     gram = _gram_entries(r, s)
@@ -465,9 +465,9 @@ def _log_block(
 ) -> None:
     """out = the principal rotation vectors of an (m, 3, 3) block of ``float64`` rotations.
 
-    ``s`` is the scratch as `_check_rotation_block()` left it: the block's entries as rows,
-    and the six $|R^T R - I|$ entries of each matrix, which bound how far R is from a
-    rotation (``gram_max`` their largest value in the block). Evaluated in ``_WIDE`` (see
+    ``s`` is the scratch as `_check_rotation_block()` left it, with the block's entries as
+    rows; ``gram_max`` is the largest $|R^T R - I|$ entry of the block, which bounds how far
+    its matrices are from rotations. Evaluated in ``_WIDE`` (see
     `log()`): the entries are widened as the ufuncs read them, and each component is rounded
     once, on the way into ``out``.
     """
