@@ -560,9 +560,9 @@ def _near_pi(
 
     The arguments are k columns of the block's rows: ``entries`` = [the diagonal,
     (R_21, R_02, R_10), (R_12, R_20, R_01)] (a list, emptied once read), a = vee(R - R^T),
-    ``t`` = tr R - 1 and the angle; ``rows`` are their rows in the block (None: all of them, of which only those
-    ``valid`` are wanted), ``r`` the block and ``gram_max`` its largest $|R^T R - I|$ entry.
-    Every matrix takes the same operations in any batch.
+    ``t`` = tr R - 1 and the angle; ``rows`` are their rows in the block (None: all of them,
+    of which only those ``valid`` are wanted), ``r`` the block and ``gram_max`` its largest
+    $|R^T R - I|$ entry. Every matrix takes the same operations in any batch.
     """
     wide = t.dtype
     # Twice (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T: the diagonal 2 R_ii - t and the
