@@ -47,6 +47,7 @@ import os
 import platform
 import statistics
 import sys
+import threading
 import time
 import tracemalloc
 from collections.abc import Callable
@@ -79,16 +80,21 @@ def interleaved(funcs: dict[str, Callable[[], object]], repeats: int) -> dict[st
 def peak_extra(f: Callable[[], Any]) -> float:
     """tracemalloc peak during f() minus the size of its result, over the result's size.
 
-    NaN when the result itself was not traced (memory allocated outside Python's and numpy's
-    allocators, which tracemalloc cannot see).
+    f runs in a new thread, whose first call keeps no scratch from earlier calls (the library
+    keeps small scratch per thread): the peak is that of a first call. NaN when the result
+    itself was not traced (memory allocated outside Python's and numpy's allocators, which
+    tracemalloc cannot see).
     """
+    result: list[Any] = []
+    worker = threading.Thread(target=lambda: result.append(f()))
     tracemalloc.start()
     tracemalloc.reset_peak()
     base, _ = tracemalloc.get_traced_memory()
-    out = f()
+    worker.start()
+    worker.join()
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    size: int = out.nbytes
+    size: int = result[0].nbytes
     if peak - base < size:
         return float("nan")
     return (peak - base - size) / size
