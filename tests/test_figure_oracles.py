@@ -523,6 +523,108 @@ def test_geometry_3d_draws_its_vectors() -> None:
     np.testing.assert_allclose(turned, Rotation.from_rotvec(angle * n).apply(v), atol=1e-12)
 
 
+def test_geometry_3d_view_box_is_the_box_of_its_drawing() -> None:
+    import matplotlib.pyplot as plt
+    from scripts.figures.build import csv_bytes, render
+
+    fig, data = render("geometry-3d")
+    try:
+        rows = {
+            row["vector"]: row
+            for row in csv.DictReader(io.StringIO(csv_bytes(data).decode("utf-8")))
+        }
+        panels = [a for a in fig.axes if hasattr(a, "M")]
+        views = []
+        for ax in panels:
+            points = [np.column_stack(line.get_data_3d()) for line in ax.lines]
+            points += [p._points for p in ax.patches + ax.artists if hasattr(p, "_points")]
+            drawn = np.vstack(points)
+            limits = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
+            views.append((drawn.min(axis=0), drawn.max(axis=0), limits, ax.get_box_aspect()))
+    finally:
+        plt.close(fig)
+
+    v_perp = [
+        float(rows["v_perp"][f"head_{c}"]) - float(rows["v_perp"][f"tail_{c}"]) for c in "xyz"
+    ]
+    radius = float(np.linalg.norm(v_perp))
+    assert len(views) == 2
+    for low, high, limits, aspect in views:
+        # The view box is the bounding box of what each panel draws: nothing outside it, no
+        # empty margin in it.
+        np.testing.assert_allclose(limits[:, 0], low, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(limits[:, 1], high, rtol=0, atol=1e-12)
+        # Across the axis that box is the orbit's: a circle of radius |v_perp| about the axis.
+        np.testing.assert_allclose(limits[:2], [[-radius, radius]] * 2, rtol=0, atol=1e-12)
+        # One unit is as long along x as along y, so the orbit is drawn as a circle seen
+        # obliquely, not an ellipse stretched along one of them.
+        spans = limits[:, 1] - limits[:, 0]
+        assert aspect[0] / aspect[1] == pytest.approx(spans[0] / spans[1], rel=1e-12)
+
+
+def test_compact_svg_keeps_every_markers_style() -> None:
+    import xml.etree.ElementTree as ET
+
+    from scripts.figures.style import compact_svg
+
+    def declarations(style: str | None) -> dict[str, str]:
+        pairs = (part.split(":", 1) for part in (style or "").split(";") if part.strip())
+        return {name.strip(): value.strip() for name, value in pairs}
+
+    def drawn(svg: bytes) -> list[dict[str, str]]:
+        # Each marker's style as CSS computes it: the group's, overridden by its own.
+        root = ET.fromstring(b'<svg xmlns:xlink="http://www.w3.org/1999/xlink">' + svg + b"</svg>")
+        return [
+            declarations(group.get("style")) | declarations(use.get("style"))
+            for group in root.iter("g")
+            for use in group.iter("use")
+        ]
+
+    def group(styles: list[str | None], own: str | None = None) -> bytes:
+        opening = "<g" + (f' style="{own}"' if own else "") + ">\n"
+        uses = "".join(
+            f'  <use xlink:href="#m" x="{i}.5" y="1"'
+            + (f' style="{style}"' if style else "")
+            + "/>\n"
+            for i, style in enumerate(styles)
+        )
+        return (opening + uses + "</g>").encode()
+
+    blue = "fill: #0072b2; stroke: #0072b2"
+    cases = [
+        group([blue, blue, blue]),  # one style for all: hoisted
+        group([blue, None, blue]),  # one marker without a style: it must not take blue
+        group([blue, blue], own="stroke: #000000"),  # a group with a style of its own
+        group([blue, "fill: #d55e00", blue]),  # one marker in another colour
+        group(["fill: #0072b2; opacity: 0.5"] * 2),  # opacity is not inherited
+    ]
+    for svg in cases:
+        compact = compact_svg(svg)
+        assert drawn(compact) == drawn(svg), (svg, compact)
+    assert compact_svg(cases[0]).count(b"style=") == 1  # the one that can be moved is
+
+
+def test_command_line_help_describes_the_build_and_its_options(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from scripts.figures.__main__ import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(["--help"])
+    assert stop.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert text.startswith("usage: python -m scripts.figures [-h] --out OUT [--only NAME]")
+    assert "Build the site's figures (SVG per palette + CSV) from the rodrigues library." in text
+    for option in (
+        "--out OUT output directory",
+        "--only NAME build only this figure (repeatable)",
+        "--key NAME=KEY build figure NAME as NAME.KEY.svg",
+        "--previews also write NAME-light.png and NAME-dark.png",
+        "--quiet print nothing on success",
+    ):
+        assert option in text, option
+
+
 def test_text_colours_read_on_their_page_by_wcag() -> None:
     import colorsys
 

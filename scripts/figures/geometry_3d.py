@@ -34,6 +34,8 @@ VECTOR = np.array([1.0, 0.0, 0.5])
 ANGLE = 2.0 * np.pi / 3.0
 #: The viewing direction of both panels (degrees).
 ELEVATION, AZIMUTH = 24.0, 50.0
+#: The heights the view box spans: the dashed axis is drawn through all of it.
+Z_VIEW = (-0.45, 1.25)
 
 
 class Arrow3D(FancyArrowPatch):
@@ -70,7 +72,7 @@ def _frame(ax: Any) -> None:
     ax.set_axis_off()
     ax.set_xlim(-1.0, 1.0)
     ax.set_ylim(-1.0, 1.0)
-    ax.set_zlim(-0.45, 1.25)
+    ax.set_zlim(*Z_VIEW)
     ax.set_box_aspect((2.0, 2.0, 2.1), zoom=1.0)
 
 
@@ -126,7 +128,7 @@ def geometry_3d() -> tuple[Figure, Table]:
     right: Axes3D = fig.add_axes((0.44, -0.2, 0.62, 1.25), projection="3d")
     for ax in (left, right):
         _frame(ax)
-        ax.plot([0, 0], [0, 0], [-0.45, 1.3], color=style.INK, linestyle="--", linewidth=1.0)
+        ax.plot([0, 0], [0, 0], Z_VIEW, color=style.INK, linestyle="--", linewidth=1.0)
         ax.plot(orbit[:, 0], orbit[:, 1], orbit[:, 2], color=style.INK, linewidth=0.9, alpha=0.6)
         _arrow(ax, zero, n, style.INK, width=2.0)
         _arrow(ax, zero, v, style.BLUE)
