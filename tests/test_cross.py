@@ -226,11 +226,12 @@ def test_vee_in_its_overflow_fallback() -> None:
         r"that is skew only to within rounding, pass its skew part \(K - K\^T\)/2, or a "
         r"larger atol$"
     )
-    # numpy's overflow warning of the first attempt is not what is tested here
-    with np.errstate(over="ignore"), pytest.raises(ValueError, match=message):
+    # No overflow warning escapes either (warnings are errors here), even when the caller
+    # asks numpy to raise on overflow.
+    with np.errstate(over="raise"), pytest.raises(ValueError, match=message):
         vee(np.stack([m1, m2]))
     huge = np.array([[0.0, -1.5e308, 1e308], [1.5e308, 0.0, -1e300], [-1e308, 1e300, 0.0]])
-    with np.errstate(over="ignore"):
+    with np.errstate(over="raise"):
         got = vee(np.stack([hat([1.0, 2.0, 3.0]), huge, -huge]))
     assert np.array_equal(
         got, [[1.0, 2.0, 3.0], [1e300, 1e308, 1.5e308], [-1e300, -1e308, -1.5e308]]
