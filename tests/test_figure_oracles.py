@@ -28,6 +28,7 @@ import io
 import math
 import re
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
@@ -562,9 +563,92 @@ def test_geometry_3d_view_box_is_the_box_of_its_drawing() -> None:
         assert aspect[0] / aspect[1] == pytest.approx(spans[0] / spans[1], rel=1e-12)
 
 
-def test_compact_svg_keeps_every_markers_style() -> None:
-    import xml.etree.ElementTree as ET
+def test_math_text_layouts_are_shared_once_and_change_no_byte(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from matplotlib import mathtext
+    from scripts.figures import style
+    from scripts.figures.build import render
 
+    assert style.SHARED_MATHTEXT  # the matplotlib of the lock file has the cache to share
+    original = style._ORIGINAL["_parse_cached"]
+    # Matplotlib's own parsing: log-axis tick labels and labels in math text.
+    monkeypatch.setattr(mathtext.MathTextParser, "_parse_cached", original)
+    monkeypatch.setitem(style._ORIGINAL, "_parse_cached", None)
+    alone = style.svg_bytes(render("cancellation")[0])
+    # Shared again from matplotlib's method: installed once, the original kept for undoing it.
+    assert style._share_mathtext_layouts() is True
+    installed = mathtext.MathTextParser.__dict__["_parse_cached"]
+    assert installed is not original
+    assert style._ORIGINAL["_parse_cached"] is original
+    assert style._share_mathtext_layouts() is True
+    assert mathtext.MathTextParser.__dict__["_parse_cached"] is installed
+    assert style.svg_bytes(render("cancellation")[0]) == alone
+
+
+NUMBER_RE = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)")
+#: Attributes whose numbers compact_svg rounds; every other attribute must be unchanged.
+ROUNDED = {"d", "x", "y", "width", "height", "transform"}
+
+
+def numbers(text: str) -> list[float]:
+    return [float(n) for n in NUMBER_RE.findall(text)]
+
+
+def effective_styles(root: ET.Element) -> list[str | None]:
+    """The style each ``<use>`` draws with: its own, else its parent group's."""
+    found: list[str | None] = []
+    for parent in root.iter():
+        for child in parent:
+            if child.tag.endswith("}use"):
+                found.append(child.get("style") or parent.get("style"))
+    return found
+
+
+@pytest.mark.parametrize("name", ["cancellation", "terms-heatmap", "geometry-3d"])
+def test_compact_svg_draws_the_same(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Same elements, same attributes, every coordinate within half of 0.01 pt of
+    matplotlib's, and each marker drawn in the style it had (moved to its group or not)."""
+    from scripts.figures import style
+    from scripts.figures.build import render
+
+    compact_svg = style.compact_svg
+    # matplotlib's own SVG (a second savefig of the same figure may lay it out anew, so
+    # both versions are made from one).
+    monkeypatch.setattr(style, "compact_svg", lambda svg: svg)
+    raw = style.svg_bytes(render(name)[0])
+    compact = compact_svg(raw)
+    assert len(compact) < 0.95 * len(raw), (len(compact), len(raw))
+
+    before, after = ET.fromstring(raw), ET.fromstring(compact)
+    old, new = list(before.iter()), list(after.iter())
+    assert [e.tag for e in old] == [e.tag for e in new]
+    for a, b in zip(old, new, strict=True):
+        assert (a.text or "").strip() == (b.text or "").strip(), a.tag
+        moved = {"style"} if a.tag.endswith("}g") or a.tag.endswith("}use") else set()
+        keys = set(a.attrib) | set(b.attrib)
+        for key in keys - ROUNDED - moved:
+            assert a.get(key) == b.get(key), (a.tag, key)
+        for key in keys & ROUNDED:
+            x, y = a.get(key) or "", b.get(key) or ""
+            # The same commands and words (translate, scale, pt), in the same order ...
+            assert re.sub(NUMBER_RE, "#", x).replace(" ", "") == re.sub(NUMBER_RE, "#", y).replace(
+                " ", ""
+            ), (a.tag, key)
+            # ... and the same numbers, rounded to two decimals.
+            xs, ys = numbers(x), numbers(y)
+            assert len(xs) == len(ys), (a.tag, key)
+            assert all(abs(p - q) <= 0.005 + 1e-9 for p, q in zip(xs, ys, strict=True)), (
+                a.tag,
+                key,
+            )
+    assert effective_styles(before) == effective_styles(after)
+    if name == "cancellation":  # one marker style per data series, written once
+        assert compact.count(b"<use") == raw.count(b"<use")
+        assert compact.count(b'style="fill: #d55e00; stroke: #d55e00"') < 5
+
+
+def test_compact_svg_keeps_every_markers_style() -> None:
     from scripts.figures.style import compact_svg
 
     def declarations(style: str | None) -> dict[str, str]:
@@ -717,6 +801,53 @@ def test_command_line_reports_a_failing_figure(
     with pytest.raises(SystemExit):
         main(["--help"])
     assert "--only NAME" in capsys.readouterr().out
+
+
+def test_command_line_refuses_a_key_without_its_name_or_key(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from scripts.figures.__main__ import main
+
+    for bad in ("power-cycle", "power-cycle=", "=abc"):
+        with pytest.raises(SystemExit) as stop:
+            main(["--out", str(tmp_path), "--key", bad])
+        assert stop.value.code == 2
+        assert f"error: --key must be NAME=KEY; got ['{bad}']" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing built
+
+
+def test_command_line_reports_the_time_it_took(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import time
+
+    from scripts.figures.__main__ import main
+
+    start = time.perf_counter()
+    assert main(["--out", str(tmp_path), "--only", "power-cycle"]) == 0
+    wall = time.perf_counter() - start
+    lines = capsys.readouterr().err.splitlines()
+    figure, total = (float(line.split()[0]) for line in lines)
+    assert lines[0].endswith("power-cycle.svg")
+    assert lines[1].endswith("total, 1 figures")
+    # Each line's seconds, to the 0.01 printed: the figure's within the whole run's, and the
+    # whole run's within the time measured around the call.
+    assert 0.0 < figure <= total + 0.005
+    assert total <= wall + 0.005
+
+
+def test_a_figure_with_a_bad_table_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
+    from scripts.figures import FIGURES, style
+    from scripts.figures.build import render
+
+    def ragged() -> Any:
+        fig, _ = style.new_figure()
+        return fig, {"x": [1.0, 2.0], "y": [3.0]}
+
+    monkeypatch.setitem(FIGURES, "ragged", ragged)
+    message = "figure 'ragged' returned columns of unequal or zero length: {'x': 2, 'y': 1}"
+    with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
+        render("ragged")
 
 
 def test_previews_show_each_palette_on_its_page(tmp_path: Path) -> None:
