@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy.spatial.transform import Rotation
 
-from rodrigues import exp, log, project_to_rotation
+from rodrigues import exp, hat, log, project_to_rotation
 from rodrigues.reference import exp_reference, log_reference
 
 EPS = float(np.finfo(np.float64).eps)
@@ -383,6 +383,64 @@ def test_log_near_pi_takes_its_sign_from_the_nearest_rotation() -> None:
     error = np.abs(exact - log(r).astype(object)).astype(float).max(axis=-1) / norm / EPS
     # A wrong sign errs by 2 |omega|: the bound is far below that.
     assert error.max() <= _guarantees.LOG_EPS, error.max()
+
+
+def _half_turns_with_tiny_entries(rng: np.random.Generator, count: int) -> np.ndarray:
+    # A half turn about n = (n0, 0, n2) has exact zeros at (0, 1), (1, 0), (1, 2) and (2, 1).
+    # Entries of 1e-22 to 1e-18 put there (a skew part across n, a symmetric part) and one
+    # along n of 1e-42 to 1e-34 leave the nearest rotation within about 1e-34 of a half turn,
+    # turned one way or the other by products of those entries with the rounding of the
+    # others: far below what double-double arithmetic resolves (1e-29).
+    out = np.empty((count, 3, 3))
+    for r in out:
+        n = np.array([rng.uniform(0.3, 1.0), 0.0, rng.uniform(-1.0, 1.0)])
+        n /= np.linalg.norm(n)
+        across = np.array([n[2], 0.0, -n[0]])
+        size = rng.choice([-1.0, 1.0], 4) * 10.0 ** rng.uniform(-22, -18, 4)
+        along = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-42, -34)
+        skew = size[0] * hat(across) + along * hat(n)
+        r[...] = 2.0 * np.outer(n, n) - np.eye(3)
+        r[0, 1], r[1, 0] = skew[0, 1] + size[1], skew[1, 0] + size[1]
+        r[1, 2], r[2, 1] = skew[1, 2] + size[2], skew[2, 1] + size[2]
+    return out
+
+
+def test_log_takes_the_sign_of_a_nearest_rotation_within_1e_30_of_a_half_turn() -> None:
+    # There the sign of n . a, a the nearest rotation's skew part, is decided by the exact
+    # rational computation (log's docstring: the sign is that of the rotation nearest to R).
+    from rodrigues import _guarantees
+
+    r = _half_turns_with_tiny_entries(np.random.default_rng(20261218), 40)
+    exact = log_reference(r, dps=80)
+    error = np.abs(log(r) - exact).max(axis=-1) / np.linalg.norm(exact, axis=-1) / EPS
+    # A wrong sign errs by 2 |omega|: the bound is far below that.
+    assert error.max() <= _guarantees.LOG_EPS, error.max()
+    # Both ways round about n = (n0, 0, n2) occur.
+    turn = np.sign(exact[:, 0])
+    assert (turn > 0).any()
+    assert (turn < 0).any()
+
+
+def test_log_takes_the_sign_of_the_nearest_rotation_of_a_matrix_off_orthogonal() -> None:
+    # R = Q (I + S), S symmetric of 1e-11 to 1e-9: Q = exp((pi - d) n) is R's polar factor,
+    # the rotation nearest to R (to the rounding of the product), d of 1e-14 to 1e-9 either
+    # way, and one component of n tiny (so that R has a small entry). R's own skew part is
+    # within max |R^T R - I| of zero, so the sign comes from the first-order correction.
+    rng = np.random.default_rng(20261219)
+    r = np.empty((40, 3, 3))
+    for m in r:
+        n = rng.normal(size=3)
+        n[rng.integers(3)] = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-12, -5)
+        n /= np.linalg.norm(n)
+        d = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-14, -9)
+        s = rng.normal(size=(3, 3)) * 10.0 ** rng.uniform(-11, -9)
+        m[...] = exp_reference((np.pi - d) * n) @ (np.eye(3) + (s + s.T) / 2)
+    off = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3)).max(axis=(-2, -1))
+    exact = log_reference(r, dps=60)
+    # log promises nothing finer for a matrix this far from orthogonal: its axis, read from
+    # R's symmetric part, is off Q's by up to about max |E| (0.98 max |E| on 200 such
+    # matrices). A wrong sign would move the largest component by 2 |omega_k| > 3.6.
+    assert (np.abs(log(r) - exact).max(axis=-1) <= 2.0 * off).all()
 
 
 def test_log_of_a_half_turn_with_a_skew_part_that_is_not_its_own() -> None:
