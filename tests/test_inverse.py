@@ -438,7 +438,7 @@ def test_log_takes_the_sign_of_the_nearest_rotation_of_a_matrix_off_orthogonal()
     off = np.abs(np.swapaxes(r, -1, -2) @ r - np.eye(3)).max(axis=(-2, -1))
     exact = log_reference(r, dps=60)
     # log promises nothing finer for a matrix this far from orthogonal: its axis, read from
-    # R's symmetric part, is off Q's by up to about max |E| (0.98 max |E| on 200 such
+    # R's symmetric part, is off Q's by up to about max |E| (0.98 max |E| on 240 such
     # matrices). A wrong sign would move the largest component by 2 |omega_k| > 3.6.
     assert (np.abs(log(r) - exact).max(axis=-1) <= 2.0 * off).all()
 
