@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import mpmath
 import numpy as np
@@ -212,6 +213,33 @@ def test_power_coefficients_period_four() -> None:
 def test_power_coefficients_refuses(k: object, error: type[Exception], text: str) -> None:
     with pytest.raises(error, match=text):
         power_coefficients(k)  # type: ignore[arg-type]
+
+
+def test_vee_keeps_each_matrixs_tolerance_when_another_one_overflows() -> None:
+    # 16 eps max |K| per matrix (vee's docstring): a matrix twice that far from skew is
+    # refused alone, and in a batch where another matrix's K + K^T overflows.
+    eps = float(np.finfo(np.float64).eps)
+    near = hat([1.0, 2.0, 3.0])
+    near[0, 1] += 2 * 16 * eps * 3.0
+    off = abs(near[0, 1] + near[1, 0])  # exact: two floats within a factor 2
+    assert 16 * eps * 3.0 < off < 3 * 16 * eps * 3.0
+    huge = np.array([[0.0, 1e308, 0.0], [1e308, 0.0, 0.0], [0.0, 0.0, 0.0]])
+
+    def message(where: str) -> str:
+        return (
+            "^"
+            + re.escape(
+                f"K must be skew-symmetric (K^T = -K): max |K + K^T| = {off:.3g} exceeds the "
+                f"tolerance 1.1e-14 (16 eps times max |K| = 3){where}; for a matrix that is skew "
+                "only to within rounding, pass its skew part (K - K^T)/2, or a larger atol"
+            )
+            + "$"
+        )
+
+    with pytest.raises(ValueError, match=message("")):
+        vee(near)
+    with pytest.raises(ValueError, match=message(" at index (0,)")):
+        vee(np.stack([near, huge]))
 
 
 def test_vee_in_its_overflow_fallback() -> None:

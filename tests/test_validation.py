@@ -120,6 +120,19 @@ def test_lists_of_unmasked_entries_are_their_values() -> None:
         as_real_array(loop, "w")  # type: ignore[arg-type]
 
 
+def test_a_list_nested_deeper_than_numpy_allows_is_refused() -> None:
+    # numpy takes at most 64 dimensions: 64 levels of lists are an array, 70 are refused by
+    # the argument's name (the walk looking for masked entries stops at 64 levels).
+    deep: list[object] = [1.0]
+    for _ in range(63):
+        deep = [deep]
+    assert as_real_array(deep, "w").shape == (1,) * 64
+    for _ in range(6):
+        deep = [deep]
+    with pytest.raises(TypeError, match=r"^w must be an array of real numbers; got a "):
+        as_real_array(deep, "w")  # type: ignore[arg-type]
+
+
 def test_a_masked_entry_is_refused_with_the_whole_message() -> None:
     import re
 
