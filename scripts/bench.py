@@ -301,11 +301,7 @@ def floor_exp(w: np.ndarray) -> np.ndarray:
 
 def _floor_exp(rows: np.ndarray, out: np.ndarray, buf: np.ndarray) -> None:
     wt = rows.T
-    sq, phi = buf[0:3], buf[3]
-    np.multiply(wt, wt, out=sq)
-    np.add(sq[0], sq[1], out=phi)
-    np.add(phi, sq[2], out=phi)
-    np.sqrt(phi, out=phi)
+    phi = _norm(wt, buf[0:3], buf[3])
     np.multiply(phi, 0.5, out=phi)
     np.tan(phi, out=phi)
     _write_rows(
@@ -326,10 +322,7 @@ def _plain_exp(rows: np.ndarray, out: np.ndarray, b: np.ndarray) -> None:
     sq, phi, t, g, s, x, f, lin = b[0:3], b[3], b[4], b[5:10], b[10:15], b[15:18], b[18], b[19:24]
     # Small blocks straight into the result, large ones into scratch copied over in one pass.
     o = out.T if rows.shape[0] < 1000 else b[24:33]
-    np.multiply(wt, wt, out=sq)
-    np.add(sq[0], sq[1], out=phi)
-    np.add(phi, sq[2], out=phi)
-    np.sqrt(phi, out=phi)
+    _norm(wt, sq, phi)
     np.multiply(phi, 0.5, out=t)
     np.tan(t, out=t)
     np.divide(t, phi, out=t)
@@ -365,16 +358,22 @@ def _floor_log(flat: np.ndarray, out: np.ndarray, buf: np.ndarray) -> None:
     np.subtract(rt[7], rt[5], out=a[0])
     np.subtract(rt[2], rt[6], out=a[1])
     np.subtract(rt[3], rt[1], out=a[2])
-    np.multiply(a, a, out=sq)
-    np.add(sq[0], sq[1], out=c)
-    np.add(c, sq[2], out=c)
-    np.sqrt(c, out=s)
+    _norm(a, sq, s)
     np.add(rt[0], rt[4], out=c)
     np.add(c, rt[8], out=c)
     np.subtract(c, 1.0, out=c)
     np.arctan2(s, c, out=c)
     np.divide(c, s, out=c)
     _write_rows(out, buf[8:11], lambda res: np.multiply(c, a, out=res))
+
+
+def _norm(x: np.ndarray, sq: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """out = sqrt((x_0^2 + x_1^2) + x_2^2) for (3, m) rows x, through the (3, m) scratch sq."""
+    np.multiply(x, x, out=sq)
+    np.add(sq[0], sq[1], out=out)
+    np.add(out, sq[2], out=out)
+    np.sqrt(out, out=out)
+    return out
 
 
 def _write_rows(
