@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -118,6 +120,13 @@ def test_lists_of_unmasked_entries_are_their_values() -> None:
     loop.append(loop)
     with pytest.raises(TypeError, match=r"w must be an array of real numbers; got a ragged list"):
         as_real_array(loop, "w")  # type: ignore[arg-type]
+    # One whose first entry is itself nests without end: said so.
+    itself: list[object] = []
+    itself.append(itself)
+    with pytest.raises(
+        TypeError, match=r"^w must be an array of real numbers; got a list that contains itself$"
+    ):
+        as_real_array(itself, "w")  # type: ignore[arg-type]
 
 
 def test_a_list_nested_deeper_than_numpy_allows_is_refused() -> None:
@@ -129,7 +138,10 @@ def test_a_list_nested_deeper_than_numpy_allows_is_refused() -> None:
     assert as_real_array(deep, "w").shape == (1,) * 64
     for _ in range(6):
         deep = [deep]
-    with pytest.raises(TypeError, match=r"^w must be an array of real numbers; got a "):
+    message = (
+        "w must be an array of real numbers; got a list nested deeper than numpy's 64 dimensions"
+    )
+    with pytest.raises(TypeError, match="^" + re.escape(message) + "$"):
         as_real_array(deep, "w")  # type: ignore[arg-type]
 
 

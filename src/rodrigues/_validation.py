@@ -107,11 +107,27 @@ def describe(x: Any) -> str:
         try:
             arr = np.asarray(x)
         except (ValueError, TypeError):
-            return f"a ragged {type(x).__name__}"
+            return _unconvertible(x)
         if arr.dtype == object:
             return f"a ragged or mixed {type(x).__name__}"
         return f"a {type(x).__name__} of shape {arr.shape}"
     return f"{type(x).__name__} {x!r}" if np.isscalar(x) else type(x).__name__
+
+
+def _unconvertible(x: list[Any] | tuple[Any, ...]) -> str:
+    """A nested list or tuple numpy could not convert, for `describe`: one whose first entries
+    nest too deep or lead back to itself, or else a ragged one."""
+    kind = type(x).__name__
+    level: Any = x
+    seen: set[int] = set()
+    for _ in range(_MAX_DEPTH + 1):
+        if not isinstance(level, (list, tuple)) or not level:
+            return f"a ragged {kind}"
+        if id(level) in seen:
+            return f"a {kind} that contains itself"
+        seen.add(id(level))
+        level = level[0]
+    return f"a {kind} nested deeper than numpy's {_MAX_DEPTH} dimensions"
 
 
 def at_index(index: Sequence[SupportsIndex]) -> str:
