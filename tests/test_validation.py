@@ -143,6 +143,19 @@ def test_a_list_nested_deeper_than_numpy_allows_is_refused() -> None:
     )
     with pytest.raises(TypeError, match="^" + re.escape(message) + "$"):
         as_real_array(deep, "w")  # type: ignore[arg-type]
+    # One level over the limit is too deep; a ragged list 64 levels deep is ragged.
+    over: list[object] = [1.0]
+    for _ in range(64):
+        over = [over]
+    with pytest.raises(TypeError, match="^" + re.escape(message) + "$"):
+        as_real_array(over, "w")  # type: ignore[arg-type]
+    ragged: list[object] = [[1.0], [1.0, 2.0]]
+    for _ in range(62):
+        ragged = [ragged]
+    with pytest.raises(
+        TypeError, match=r"^w must be an array of real numbers; got a ragged list$"
+    ):
+        as_real_array(ragged, "w")  # type: ignore[arg-type]
 
 
 def test_a_masked_entry_is_refused_with_the_whole_message() -> None:
