@@ -74,7 +74,9 @@ def mixed_rotations(n: int, seed: int) -> np.ndarray:
     return r
 
 
-@pytest.mark.parametrize("n", sizes(inverse._BLOCK))
+# log's blocks of up to _DENSE matrices run its branches on every row, larger ones on the
+# rows gathered: a batch just over _DENSE takes the second way.
+@pytest.mark.parametrize("n", [*sizes(inverse._BLOCK), inverse._DENSE + 1])
 def test_log_rows_are_single_calls(n: int) -> None:
     r = mixed_rotations(n, seed=n)
     batched = log(r)
