@@ -320,8 +320,6 @@ def plain_exp(w: np.ndarray) -> np.ndarray:
 def _plain_exp(rows: np.ndarray, out: np.ndarray, b: np.ndarray) -> None:
     wt = rows.T
     sq, phi, t, g, s, x, f, lin = b[0:3], b[3], b[4], b[5:10], b[10:15], b[15:18], b[18], b[19:24]
-    # Small blocks straight into the result, large ones into scratch copied over in one pass.
-    o = out.T if rows.shape[0] < 1000 else b[24:33]
     _norm(wt, sq, phi)
     np.multiply(phi, 0.5, out=t)
     np.tan(t, out=t)
@@ -333,16 +331,18 @@ def _plain_exp(rows: np.ndarray, out: np.ndarray, b: np.ndarray) -> None:
     np.add(x[0], s[0], out=f)
     np.add(f, 1.0, out=f)
     np.divide(2.0, f, out=f)
-    np.multiply(f, x, out=x)
-    np.subtract(1.0, x, out=o[0::4])
-    np.multiply(f, g, out=lin)
-    np.multiply(lin[0:3], g[1:4], out=x)
-    np.subtract(x[0:2], lin[2:4], out=o[1:6:4])
-    np.subtract(x[2], lin[4], out=o[6])
-    np.add(x[0:2], lin[2:4], out=o[3:8:4])
-    np.add(x[2], lin[4], out=o[2])
-    if o is not out.T:
-        np.copyto(out, o.T)
+
+    def entries(o: np.ndarray) -> None:
+        np.multiply(f, x, out=x)
+        np.subtract(1.0, x, out=o[0::4])
+        np.multiply(f, g, out=lin)
+        np.multiply(lin[0:3], g[1:4], out=x)
+        np.subtract(x[0:2], lin[2:4], out=o[1:6:4])
+        np.subtract(x[2], lin[4], out=o[6])
+        np.add(x[0:2], lin[2:4], out=o[3:8:4])
+        np.add(x[2], lin[4], out=o[2])
+
+    _write_rows(out, b[24:33], entries)
 
 
 def floor_log(r: np.ndarray) -> np.ndarray:
@@ -376,15 +376,20 @@ def _norm(x: np.ndarray, sq: np.ndarray, out: np.ndarray) -> np.ndarray:
     return out
 
 
+#: Rows below which the comparison kernels write their result straight into the transposed
+#: output (see _write_rows).
+_STRAIGHT = 1000
+
+
 def _write_rows(
     out: np.ndarray, scratch: np.ndarray, last: Callable[[np.ndarray], object]
 ) -> None:
-    """Write the (k, m) rows the call ``last(res)`` produces into the (m, k) ``out``, in the
+    """Write the (k, m) rows the call ``last(res)`` fills into the (m, k) ``out``, in the
     cheaper of two ways (measured): straight into the transposed view for small m, where
     each ufunc call costs more than its elements, and into contiguous ``scratch`` copied over
     in one pass for large m, where numpy's loop over a transposed output runs along its
     short axis."""
-    if out.shape[0] < 1000:
+    if out.shape[0] < _STRAIGHT:
         last(out.T)
     else:
         last(scratch)

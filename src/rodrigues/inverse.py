@@ -171,8 +171,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     $2\,\varepsilon$. The tests assert these bounds against a 60-digit reference
     ([`rodrigues.reference.log_reference`][]); the page
     [Performance and accuracy](../performance.md) shows the errors and the speed beside
-    SciPy's: no slower than SciPy's at any batch size measured there, from one matrix to
-    $10^6$.
+    SciPy's, which ``log`` is no slower than at any batch size.
 
     One kernel serves a single matrix and every batch, with the same operations for a
     matrix alone and in any batch, so ``log(R)`` and ``log(R[None])[0]`` are the same bits.
