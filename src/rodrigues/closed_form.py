@@ -131,7 +131,7 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     n = flat.shape[0]
     out = np.empty((n, 3, 3), dtype=w.dtype)
     rows = out.reshape(n, 9)
-    views = _exp_scratch(min(n, _BLOCK))
+    views = _exp_scratch(min(n, _BLOCK), keep=True)
     direct = n <= _KEEP
     for start in range(0, n, _BLOCK):
         stop = start + _BLOCK
@@ -148,6 +148,8 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
         _exp_kernel(block, views, w, start, res)
         if not direct:
             np.copyto(dest, res)
+    if n <= _KEEP:
+        _kept.exp = (n, views)
     return out.reshape((*shape, 3, 3))
 
 
@@ -156,34 +158,35 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
 _BLOCK = 4096
 # Scratch of up to this many vectors is kept (per thread) for the next call of the same
 # size: for small batches, taking the kernel's views of a fresh buffer would cost about as
-# much as a third of its arithmetic.
+# much as a third of its arithmetic. A call takes it out of its slot and puts it back when
+# done, so that a call re-entering meanwhile (a signal handler, a trace hook) builds its own.
 _KEEP = 256
 _kept = threading.local()
 
 
 def _exp_scratch(
-    m: int, within: NDArray[np.float64] | None = None
+    m: int, within: NDArray[np.float64] | None = None, *, keep: bool = False
 ) -> tuple[NDArray[np.float64], ...]:
     """The scratch of `_exp_kernel()` for m vectors: (32, m) rows and the views it uses
     (the first m columns of the scratch ``within`` of a larger block, if given); the last
-    view is the whole scratch."""
-    kept = getattr(_kept, "exp", None)
-    if kept is not None and kept[0] == m:
-        views: tuple[NDArray[np.float64], ...] = kept[1]
-        return views
+    view is the whole scratch. With ``keep``, the kept scratch of that size if there is one,
+    taken out of its slot (the caller puts it back when it is done)."""
+    if keep:
+        # One dict.pop: no signal handler or hook can run between the look and the taking.
+        kept = _kept.__dict__.pop("exp", None)
+        if kept is not None and kept[0] == m:
+            views: tuple[NDArray[np.float64], ...] = kept[1]
+            return views
     buf = np.empty((32, m)) if within is None else within[:, :m]
     sq, phi, t, u, c = buf[0:3], buf[3], buf[4], buf[6:10], buf[10:14]
     s, x, y, res = buf[14:17], buf[17:20], buf[20:23], buf[23:32]
-    views = (
+    return (
         *(sq, sq[0], sq[1], sq[2], phi, t),
         *(u, u[0:3], u[3], u[0], c, c[0:3], c[1:4]),
         *(s, s[0], s[1], s[2], s[2:0:-1], x, x[0], x[1:3], x[1], x[2::-2], y, y[0:2], y[2]),
         *(res, res[0::4], res[1:6:4], res[3:8:4], res[2], res[6]),
         buf,
     )
-    if m <= _KEEP:
-        _kept.exp = (m, views)
-    return views
 
 
 # Constants as 0-d arrays: a ufunc takes them about as fast as an array operand, where a

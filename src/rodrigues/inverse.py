@@ -69,7 +69,8 @@ _BLOCK_MAX = 4096
 _DENSE = 64
 _BUFSIZE = 1024
 # Scratch of up to this many matrices (360 kB) is kept (per thread) for the next call of the
-# same size: building its views costs more than the arithmetic of a small batch.
+# same size, once the call that used it is done: building its views costs more than the
+# arithmetic of a small batch.
 _KEEP = _BLOCK
 _kept = threading.local()
 _ATOL: dict[np.dtype[Any], float] = {}
@@ -239,6 +240,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         finally:
             if bufsize is not None:
                 np.setbufsize(bufsize)
+    _give_back(s)
     return out.reshape((*shape, 3))
 
 
@@ -379,15 +381,21 @@ def _strided(
 
 
 def _log_scratch(m: int) -> _Scratch:
-    """The scratch of `log()` for blocks of m matrices (kept for the next call if small)."""
-    kept = getattr(_kept, "log", None)
+    """The scratch of `log()` for blocks of m matrices: the kept one of that size, taken out
+    of its slot, or a new one (`_give_back()` returns it for the next call)."""
+    # One dict.pop: no signal handler or hook can run between the look and the taking, so a
+    # call that re-enters while this one runs finds the slot empty and builds its own.
+    kept = _kept.__dict__.pop("log", None)
     if kept is not None and kept.m == m and kept.wide == _WIDE:
         scratch: _Scratch = kept
         return scratch
-    scratch = _Scratch(m, _WIDE)
-    if m <= _KEEP:
+    return _Scratch(m, _WIDE)
+
+
+def _give_back(scratch: _Scratch) -> None:
+    """Keep a small scratch for the next call on this thread, once its call is done."""
+    if scratch.m <= _KEEP:
         _kept.log = scratch
-    return scratch
 
 
 def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
