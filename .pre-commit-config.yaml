@@ -15,8 +15,8 @@ repos:
         language: system
         types_or: [python, pyi, markdown]
       - id: mypy
-        name: mypy (strict on src/ and scripts/, one run per import root)
-        entry: .venv/bin/python scripts/typecheck.py
+        name: mypy (strict on src/ and scripts/, one run)
+        entry: .venv/bin/mypy
         language: system
         pass_filenames: false
         types_or: [python, pyi]

@@ -26,7 +26,7 @@ help:
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"
 	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
-	@echo "make mutation  mutation testing of src/ and scripts/figures/ (hours; MUTANTS=PATTERN to select)"
+	@echo "make mutation  mutation testing of src/ and scripts/rodrigues_site/figures/ (hours; MUTANTS=PATTERN to select)"
 
 $(TOOLS)/bin/uv:
 	python3 -m venv $(TOOLS)
@@ -64,23 +64,23 @@ test: env browser
 
 # The book and one handout per chapter (NAME.pdf beside NAME.html), printed by Chromium.
 pdf: build browser
-	$(RUN) python scripts/print_pdf.py site
+	$(RUN) python -m rodrigues_site.print_pdf site
 
 # Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip.
 weight: build browser
-	$(RUN) python scripts/page_weight.py site
+	$(RUN) python -m rodrigues_site.page_weight site
 
 rehearse: env browser
-	$(RUN) pytest tests/test_mike_rehearsal.py
+	$(RUN) pytest tests/build/test_mike_rehearsal.py
 
 # The library against scipy; progress on stderr. The full run writes docs/data/bench.json
 # (the data behind the site's "Performance and accuracy" page); QUICK=1 writes nothing.
 bench: env
-	$(RUN) python scripts/bench.py $(if $(QUICK),--quick,--output docs/data/bench.json)
+	$(RUN) python -m rodrigues_site.bench $(if $(QUICK),--quick,--output docs/data/bench.json)
 
 # Mutation testing with mutmut (configured in pyproject.toml, [tool.mutmut]; the result and
 # the survivors' classification are in tests/mutation/REPORT.md). Not part of `make test`:
-# every mutant of src/ and scripts/figures/ takes hours on one core. MUTANTS selects mutants
+# every mutant of src/ and scripts/rodrigues_site/figures/ takes hours on one core. MUTANTS selects mutants
 # by name pattern, e.g. MUTANTS='rodrigues.error.*' for one module, or 'rodrigues.*0' for
 # every tenth. One worker at low priority; hypothesis draws the same examples on every run.
 # mutmut resumes where an interrupted run stopped (rm -rf mutants to start afresh).
@@ -88,7 +88,7 @@ MUTANTS ?=
 mutation: env
 	$(UV) sync --locked --group mutation
 	set -f; HYPOTHESIS_PROFILE=mutation nice -n 15 $(RUN) mutmut run --max-children 1 $(MUTANTS)
-	set -f; $(RUN) python scripts/mutation_summary.py $(MUTANTS)
+	set -f; $(RUN) python -m rodrigues_site.mutation_summary $(MUTANTS)
 
 clean:
 	rm -rf site .cache .pytest_cache .mypy_cache .ruff_cache .hypothesis mutants

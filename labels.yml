@@ -1,13 +1,13 @@
 # The published labels of the site: the one list of them, read by the figure hook
-# (scripts/hooks/figures.py), the tests (tests/test_labels.py, tests/test_figures.py) and
+# (scripts/rodrigues_site/hooks/figures.py), the tests (tests/build/test_labels.py, tests/build/test_figures.py) and
 # described in CONTRIBUTING.md.
 #
 # Each label is a citation anchor (page.html#eq-NAME, #fig-NAME, #ex-NAME) that someone may
 # have linked to: once published it is never renamed, removed or moved to another page. A new
-# equation, figure or exercise adds its label here, under its page; tests/test_labels.py
+# equation, figure or exercise adds its label here, under its page; tests/build/test_labels.py
 # fails when this file and the pages disagree.
 
-# The built figures, sorted: figure NAME is drawn by scripts/figures/NAME_WITH_UNDERSCORES.py
+# The built figures, sorted: figure NAME is drawn by scripts/rodrigues_site/figures/NAME_WITH_UNDERSCORES.py
 # (registered there as @register("NAME")), published as figures/NAME.svg, NAME-dark.svg and
 # NAME.csv, and shown on a page as <figure id="fig-NAME">.
 figures:

@@ -1,13 +1,13 @@
 """What several test modules need alike: the tools of this environment and the browser.
 
 Importable as ``helpers`` from every test module and conftest: pyproject.toml's pytest
-``pythonpath`` puts ``tests/`` on ``sys.path``, and ``scripts/`` too, whose
-``chromium_flags`` gives the tests the flags the scripts launch Chromium with.
+``pythonpath`` puts ``tests/`` on ``sys.path``. It imports nothing of the build code, so the
+library's tests run where only the library is installed; browser tests take their flags from
+:mod:`rodrigues_site.chromium_flags`, as the scripts do.
 """
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import shutil
 import subprocess
@@ -16,19 +16,14 @@ import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from types import ModuleType
 
 import pytest
-
-from chromium_flags import HEADLESS_FLAGS
 
 #: The executables of the environment running the tests (ruff, mypy, twine, mike, ...).
 BIN = Path(sys.executable).parent
 
 #: Debian's Chromium, unless $CHROMIUM names another.
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
-#: Flags for a quiet, offline, single-use headless browser (the scripts' own).
-CHROMIUM_ARGS = list(HEADLESS_FLAGS)
 
 #: The deep hypothesis profile (see conftest.py) multiplies every example count by this.
 DEEP_FACTOR = 50 if os.environ.get("HYPOTHESIS_PROFILE") == "deep" else 1
@@ -53,25 +48,6 @@ def tool(name: str) -> str:
 def chromium_executable() -> str | None:
     """The Chromium to launch: $CHROMIUM or /usr/bin/chromium if present, else PATH's."""
     return CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
-
-
-def load_script(path: Path, name: str) -> ModuleType:
-    """Import a file of ``scripts/`` (not a package) as module ``name``, as MkDocs loads hooks.
-
-    The module is registered in ``sys.modules`` first: dataclasses look their module up there.
-    Its folder is on ``sys.path`` while it loads, as MkDocs does (hooks import ``site_rules``).
-    """
-    spec = importlib.util.spec_from_file_location(name, path)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    sys.path.insert(0, str(path.parent))
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(path.parent))
-    return module
 
 
 @dataclass

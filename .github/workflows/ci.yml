@@ -89,18 +89,7 @@ jobs:
           python -m pip list
       - name: The library's tests and doctests
         run: >-
-          python -m pytest -p no:cacheprovider src README.md tests
-          --ignore=tests/site
-          --ignore=tests/test_exercises_hook.py
-          --ignore=tests/test_figures.py
-          --ignore=tests/test_labels.py
-          --ignore=tests/test_math_hook.py
-          --ignore=tests/test_mike_rehearsal.py
-          --ignore=tests/test_page_weight.py
-          --ignore=tests/test_quality.py
-          --ignore=tests/test_release.py
-          --ignore=tests/test_site_rules.py
-          --ignore=tests/test_upstream.py
+          python -m pytest -p no:cacheprovider src README.md tests/library
 
   docs-dev:
     name: Publish the dev version of the site

@@ -39,7 +39,8 @@ from typing import Any
 import pytest
 import yaml
 
-from helpers import CHROMIUM, CHROMIUM_ARGS, chromium_executable
+from helpers import CHROMIUM, chromium_executable
+from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
@@ -522,7 +523,9 @@ def playwright_instance() -> Iterator[Any]:
 @pytest.fixture(scope="session")
 def browser(playwright_instance: Any) -> Iterator[Any]:
     executable = chromium_executable()
-    instance = playwright_instance.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
+    instance = playwright_instance.chromium.launch(
+        executable_path=executable, args=list(HEADLESS_FLAGS)
+    )
     try:
         yield instance
     finally:

@@ -3,7 +3,7 @@
 The print page must hold every page of the nav in nav order, each with its math rendered,
 its equations numbered as on the page itself, its figures, and equation references that
 resolve inside the print page (print-site rewrites links ``page.html#id`` to ``#page-id``).
-The PDFs are printed by ``scripts/print_pdf.py`` (what ``make pdf`` runs), once per module:
+The PDFs are printed by ``scripts/rodrigues_site/print_pdf.py`` (what ``make pdf`` runs), once per module:
 the book (title page, contents with page numbers, bookmarks, metadata, tags) and one handout
 per chapter (its equation numbers beside their formulas, its address on every page).
 """
@@ -11,6 +11,7 @@ per chapter (its equation numbers beside their formulas, its address on every pa
 from __future__ import annotations
 
 import html
+import importlib
 import re
 import shutil
 import subprocess
@@ -20,8 +21,6 @@ from typing import Any
 
 import pytest
 import yaml
-
-from helpers import load_script
 
 ROOT = Path(__file__).resolve().parents[2]
 PRINT_PAGE = "print_page.html"
@@ -73,7 +72,7 @@ def test_print_page_math_and_numbers_match_the_pages(site: Any, nav_order: list[
             problems.append(
                 f"{name}: {len(left)} math elements are raw TeX in the print page, e.g. "
                 f"{left[0].text().strip()[:60]!r}; the math hook's on_page_content must run "
-                "before print-site's (give it @event_priority(50) in scripts/hooks/katex.py)"
+                "before print-site's (give it @event_priority(50) in scripts/rodrigues_site/hooks/katex.py)"
             )
             continue
         want = len(article.find_all(cls="katex"))
@@ -144,7 +143,7 @@ def test_print_page_equation_links_resolve_inside_it(site: Any) -> None:
 
 
 def load_print_pdf() -> Any:
-    return load_script(ROOT / "scripts" / "print_pdf.py", "print_pdf")
+    return importlib.import_module("rodrigues_site.print_pdf")
 
 
 def site_config() -> dict[str, Any]:
@@ -282,7 +281,7 @@ def printed(site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFacto
     try:
         return module.print_all(site_dir, out / "rodrigues.pdf", out, browser=browser)
     except module.PrintError as error:
-        pytest.fail(f"scripts/print_pdf.py failed: {error}", pytrace=False)
+        pytest.fail(f"scripts/rodrigues_site/print_pdf.py failed: {error}", pytrace=False)
 
 
 @pytest.fixture(scope="module")

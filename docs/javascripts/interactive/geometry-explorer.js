@@ -13,7 +13,7 @@
   }
   const W = 360;
   const H = 340;
-  // The static figure's drawing (scripts/figures/geometry_3d.py): a vertical axis, v = (1, 0,
+  // The static figure's drawing (scripts/rodrigues_site/figures/geometry_3d.py): a vertical axis, v = (1, 0,
   // 1/2), a turn of 120 degrees, seen from azimuth 50 and elevation 24 degrees.
   const DEFAULTS = { axisAz: 0, axisEl: 90, angle: 120, v: [1, 0, 0.5], viewAz: 50, viewEl: 24 };
   // degrees to radians as numpy's deg2rad and Python's math.radians: x (pi/180)

@@ -1,0 +1,500 @@
+r"""Unit tests of the math hook (scripts/rodrigues_site/hooks/katex.py) on tiny throwaway MkDocs projects.
+
+Each test writes a project of two or three pages into ``tmp_path`` that uses the real hook
+file, builds it with ``mkdocs build --strict`` in a subprocess (about a second), and checks
+either the HTML it produced or, for broken input, that the build failed with a message naming
+the page and the offending label or TeX. Each build has its own cache of rendered formulas
+(``RODRIGUES_KATEX_CACHE``), so none of them reads or prunes the project's.
+
+The cache itself is tested both ways: through builds (a build from a full cache gives the
+same pages as one from an empty cache, without starting node) and in-process (a change of
+TeX, display flag, KaTeX version or options misses). So is the search hook
+(scripts/rodrigues_site/hooks/search_math.py), which indexes each formula as its TeX.
+"""
+
+from __future__ import annotations
+
+import html
+import importlib
+import json
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from helpers import Build, assert_build_fails, build_site
+
+ROOT = Path(__file__).resolve().parents[2]
+HOOK = ROOT / "scripts" / "hooks" / "katex.py"
+SEARCH_HOOK = ROOT / "scripts" / "hooks" / "search_math.py"
+
+pytestmark = pytest.mark.skipif(
+    not (ROOT / "node_modules" / "katex").is_dir(), reason="node_modules/katex missing: npm ci"
+)
+
+CONFIG = """\
+site_name: hook test
+site_url: http://127.0.0.1:8000/
+use_directory_urls: false
+strict: true
+theme:
+  name: {theme}
+markdown_extensions:
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.superfences
+plugins:
+  - search
+hooks:
+{hooks}
+extra:
+  polyfills:
+    - assets/javascripts/iframe-worker-shim.js
+"""
+
+
+def build(
+    tmp_path: Path,
+    pages: dict[str, str],
+    nav: list[str] | None = None,
+    *,
+    cache: Path | None = None,
+    hooks: tuple[Path, ...] = (HOOK,),
+    theme: str = "mkdocs",
+    verbose: bool = False,
+) -> Build:
+    """Build the pages (name -> Markdown) with ``nav`` (default: dict order) and the formula
+    cache in ``cache`` (default: a new folder in ``tmp_path``)."""
+    hooks_yaml = "\n".join(f"  - {hook.as_posix()}" for hook in hooks)
+    env = {
+        "RODRIGUES_KATEX_CACHE": str(cache or tmp_path / "katex-cache"),
+        # The mkdocs theme writes the build's date into every page: the same for all builds.
+        "SOURCE_DATE_EPOCH": "1700000000",
+    }
+    config = CONFIG.format(hooks=hooks_yaml, theme=theme)
+    return build_site(tmp_path, config, pages, nav, env=env, args=["--verbose"] if verbose else [])
+
+
+def equations(page_html: str) -> list[dict[str, str]]:
+    """The numbered display equations of a page, in order, as their attributes."""
+    found = []
+    for match in re.finditer(r'<div class="equation"( [^>]*)>', page_html):
+        attrs = dict(re.findall(r'(\w[\w-]*)="([^"]*)"', match.group(1)))
+        if "id" in attrs:
+            found.append(attrs)
+    return found
+
+
+def eqrefs(page_html: str) -> list[tuple[str, str, str]]:
+    """The equation links of a page: (href, data-label, shown text)."""
+    return [
+        (html.unescape(href), label, text)
+        for href, label, text in re.findall(
+            r'<a class="eqref" href="([^"]*)" data-label="([^"]*)">([^<]*)</a>', page_html
+        )
+    ]
+
+
+GOOD = {
+    "index.md": r"""
+        ---
+        unnumbered: true
+        ---
+        # Home
+
+        The formula, restated on an unnumbered page:
+
+        $$
+        \restate{eq:second-b}
+        x = \cos\phi
+        $$
+
+        and cited, \eqref{eq:first-a}.
+        """,
+    # nav puts b before a: numbering follows nav, not file names.
+    "b.md": r"""
+        # Bee
+
+        Inline $a^2$ and a display:
+
+        $$
+        e^{i\phi} = \cos\phi + i \sin\phi
+        \label{eq:first-b}
+        $$
+
+        $$
+        \begin{aligned}
+        x &= \cos\phi \\
+        {[n]} &= y
+        \end{aligned}
+        \label{eq:second-b}
+        $$
+
+        Back to \eqref{eq:first-b}; forward to \eqref{eq:first-a}. Inside math,
+        $\eqref{eq:second-b}$ is text. In code, `\eqref{eq:first-b}` stays as written.
+        """,
+    "a.md": r"""
+        # Ay
+
+        $$
+        y = \cross{\vect{\omega}}\,x
+        \label{eq:first-a}
+        $$
+
+        See \eqref{eq:second-b} on the other page and \eqref{eq:first-a} here.
+        """,
+}
+
+
+@pytest.fixture(scope="module")
+def good(tmp_path_factory: pytest.TempPathFactory) -> Build:
+    result = build(tmp_path_factory.mktemp("good"), GOOD, nav=["index.md", "b.md", "a.md"])
+    assert result.returncode == 0, f"the good project should build --strict:\n{result.log}"
+    return result
+
+
+def test_good_project_builds_cleanly(good: Build) -> None:
+    warnings = [line for line in good.log.splitlines() if "WARNING" in line]
+    assert not warnings, "\n".join(warnings)
+    for name in ("index.html", "a.html", "b.html"):
+        text = good.page(name)
+        assert 'class="arithmatex"' not in text, f"{name}: math left unrendered"
+        assert "katex-error" not in text, f"{name}: a KaTeX error was rendered"
+        assert "\\label{" not in text.replace("data-tex=", ""), f"{name}: \\label left as text"
+
+
+def test_equations_numbered_by_chapter_in_nav_order(good: Build) -> None:
+    b = equations(good.page("b.html"))
+    a = equations(good.page("a.html"))
+    assert [(e["id"], e["data-label"], e["data-number"]) for e in b] == [
+        ("eq-first-b", "eq:first-b", "1.1"),
+        ("eq-second-b", "eq:second-b", "1.2"),
+    ]
+    assert [(e["id"], e["data-number"]) for e in a] == [("eq-first-a", "2.1")]
+    # The number is typeset in the display (as a \tag), not only in an attribute.
+    assert "(1.2)" in re.sub(r"<[^>]+>", "", good.page("b.html"))
+
+
+def test_h1_gets_chapter_number(good: Build) -> None:
+    assert re.search(r'<h1[^>]*><span class="chapter-number">1</span> Bee', good.page("b.html"))
+    assert re.search(r'<h1[^>]*><span class="chapter-number">2</span> Ay', good.page("a.html"))
+    assert "chapter-number" not in good.page("index.html"), "an unnumbered page got a number"
+
+
+def test_eqref_links_within_and_across_pages(good: Build) -> None:
+    assert eqrefs(good.page("b.html")) == [
+        ("#eq-first-b", "eq:first-b", "(1.1)"),
+        ("a.html#eq-first-a", "eq:first-a", "(2.1)"),
+    ]
+    assert eqrefs(good.page("a.html")) == [
+        ("b.html#eq-second-b", "eq:second-b", "(1.2)"),
+        ("#eq-first-a", "eq:first-a", "(2.1)"),
+    ]
+    assert eqrefs(good.page("index.html")) == [("a.html#eq-first-a", "eq:first-a", "(2.1)")]
+
+
+def test_eqref_in_math_is_text_and_in_code_is_verbatim(good: Build) -> None:
+    page = good.page("b.html")
+    # $\eqref{eq:second-b}$ becomes the number as text inside KaTeX output.
+    katex_spans = re.findall(r'<span class="katex">.*?</annotation>', page, re.DOTALL)
+    assert any(r"\text{(1.2)}" in html.unescape(s) for s in katex_spans), (
+        "the \\eqref inside inline math was not turned into the text (1.2)"
+    )
+    assert re.search(r"<code>\\eqref\{eq:first-b\}</code>", page), "\\eqref in code was changed"
+
+
+def test_restate_shows_original_number_and_links_back(good: Build) -> None:
+    page = good.page("index.html")
+    match = re.search(
+        r'<div class="equation equation-restated" data-label="eq:second-b">(.*?)</div>',
+        page,
+        re.DOTALL,
+    )
+    assert match, "the restated display is missing its equation-restated wrapper"
+    body = match.group(1)
+    assert 'href="b.html#eq-second-b"' in body
+    assert "(1.2)" in re.sub(r"<[^>]+>", "", body)
+    assert 'id="eq-second-b"' not in page, "a restatement must not duplicate the anchor"
+
+
+def test_unknown_eqref_fails(tmp_path: Path) -> None:
+    result = build(tmp_path, {"a.md": "# A\n\nSee \\eqref{eq:nowhere}.\n"})
+    assert_build_fails(result, "a.md", "eq:nowhere")
+
+
+def test_unknown_eqref_in_math_fails(tmp_path: Path) -> None:
+    result = build(tmp_path, {"a.md": "# A\n\nSee $x = \\eqref{eq:nothere}$.\n"})
+    assert_build_fails(result, "a.md", "eq:nothere")
+
+
+def test_display_without_label_fails(tmp_path: Path) -> None:
+    page = "# A\n\n$$\nx^2 + y^2 = z^2\n$$\n"
+    result = build(tmp_path, {"a.md": page})
+    assert_build_fails(result, "a.md", "x^2 + y^2 = z^2")
+
+
+def test_display_with_two_labels_fails(tmp_path: Path) -> None:
+    page = "# A\n\n$$\nx = 1 \\label{eq:one} \\label{eq:two}\n$$\n"
+    result = build(tmp_path, {"a.md": page})
+    assert_build_fails(result, "a.md", "exactly one")
+
+
+def test_duplicate_label_fails(tmp_path: Path) -> None:
+    pages = {
+        "a.md": "# A\n\n$$\nx = 1 \\label{eq:twice}\n$$\n",
+        "b.md": "# B\n\n$$\ny = 2 \\label{eq:twice}\n$$\n",
+    }
+    result = build(tmp_path, pages)
+    assert_build_fails(result, "b.md", "eq:twice", "a.md")
+
+
+def test_tex_error_fails(tmp_path: Path) -> None:
+    page = "# A\n\nInline $\\frac{1}{$ breaks.\n\n$$\nx = \\notamacro{y} \\label{eq:bad}\n$$\n"
+    result = build(tmp_path, {"a.md": page})
+    assert_build_fails(result, "a.md", "\\notamacro")
+    assert_build_fails(result, "a.md", "\\frac{1}{")
+
+
+def test_restate_of_unknown_label_fails(tmp_path: Path) -> None:
+    page = "# A\n\n$$\n\\restate{eq:ghost} x = 1\n$$\n"
+    result = build(tmp_path, {"a.md": page})
+    assert_build_fails(result, "a.md", "eq:ghost")
+
+
+def test_label_on_unnumbered_page_fails(tmp_path: Path) -> None:
+    page = "---\nunnumbered: true\n---\n# Home\n\n$$\nx = 1 \\label{eq:homeless}\n$$\n"
+    result = build(tmp_path, {"index.md": page})
+    assert_build_fails(result, "index.md", "eq:homeless")
+
+
+# ---------------------------------------------------------------------------------------
+# The cache of rendered formulas
+
+
+@pytest.fixture
+def hook(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Any:
+    """The math hook, with its cache in ``tmp_path / "cache"`` and a fresh state."""
+    module = importlib.import_module("rodrigues_site.hooks.katex")
+    monkeypatch.setattr(module, "CACHE_DIR", tmp_path / "cache")
+    monkeypatch.setattr(module, "STATE", module.State())
+    yield module
+    module._close()
+
+
+class Refusing:
+    """A stand-in for the node renderer that records each request and renders nothing."""
+
+    def __init__(self) -> None:
+        self.requests: list[list[tuple[str, bool]]] = []
+
+    def render(self, items: list[tuple[str, bool]]) -> list[dict[str, str]]:
+        self.requests.append(list(items))
+        return [{"error": "not rendered by the stand-in"} for _ in items]
+
+    def close(self) -> None:
+        pass
+
+
+def pages_of(site: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(site.glob("*.html"))}
+
+
+def test_build_from_full_cache_is_the_same_and_starts_no_node(tmp_path: Path) -> None:
+    cache = tmp_path / "shared-cache"
+    cold = build(tmp_path / "cold", GOOD, ["index.md", "b.md", "a.md"], cache=cache, verbose=True)
+    assert cold.returncode == 0, cold.log
+    assert re.search(r"KaTeX: 0 formulas from the cache, [1-9]\d* rendered", cold.log), cold.log
+    stored = json.loads((cache / "renders.json").read_text(encoding="utf-8"))
+    assert any(key.startswith("display:") for key in stored["renders"])
+    assert any(key.startswith("inline:") for key in stored["renders"])
+
+    warm = build(tmp_path / "warm", GOOD, ["index.md", "b.md", "a.md"], cache=cache, verbose=True)
+    assert warm.returncode == 0, warm.log
+    assert re.search(r"KaTeX: [1-9]\d* formulas from the cache, 0 rendered", warm.log), warm.log
+    assert pages_of(warm.site) == pages_of(cold.site)
+    # Nothing changed, so the cache file was not rewritten.
+    assert "cache written" not in warm.log.split("KaTeX:")[-1].splitlines()[0]
+
+
+def test_hit_gives_what_node_gave(hook: Any) -> None:
+    items = [(r"\cross{\vect{\omega}}\,x", False), (r"e^{i\phi} = \cos\phi \tag{1.1}", True)]
+    fresh = hook.render(items)
+    assert all("html" in r for r in fresh), fresh
+    assert hook.STATE.cache.save()
+    hook._close()
+
+    refusing = Refusing()
+    hook.STATE.renderer = refusing
+    assert hook.render(items) == fresh
+    assert refusing.requests == []
+
+
+def test_changed_tex_or_display_flag_misses(hook: Any) -> None:
+    items = [(r"a^2 + b^2", False), (r"\frac{1}{2}", True)]
+    hook.render(items)
+    hook.STATE.cache.save()
+    hook._close()
+
+    refusing = Refusing()
+    hook.STATE.renderer = refusing
+    changed = [(r"a^2 + b^3", False), (r"\frac{1}{2}", False), (r"\frac{1}{2}", True)]
+    results = hook.render(changed)
+    # Only the two new (TeX, display) pairs are sent; the known display comes from the cache.
+    assert refusing.requests == [changed[:2]]
+    assert "html" in results[2]
+    assert "error" in results[0]
+    assert "error" in results[1]
+
+
+def test_errors_are_not_cached(hook: Any) -> None:
+    bad = [(r"\frac{1}{", False)]
+    assert "error" in hook.render(bad)[0]
+    hook.STATE.cache.save()
+    hook._close()
+    refusing = Refusing()
+    hook.STATE.renderer = refusing
+    hook.render(bad)
+    assert refusing.requests == [bad], "a TeX error must be reported again on the next build"
+
+
+def fake_root(tmp_path: Path) -> Path:
+    """A copy of what the stamp reads: KaTeX's package.json and code, the server script."""
+    root = tmp_path / "root"
+    for part in (
+        Path("node_modules/katex/package.json"),
+        Path("node_modules/katex/dist/katex.js"),
+        Path("scripts/rodrigues_site/hooks/katex_server.js"),
+    ):
+        (root / part).parent.mkdir(parents=True, exist_ok=True)
+        (root / part).write_bytes((ROOT / part).read_bytes())
+    return root
+
+
+def test_stamp_follows_katex_version_and_options(tmp_path: Path, hook: Any) -> None:
+    root = fake_root(tmp_path)
+    stamp = hook.katex_stamp(root)
+    assert hook.katex_stamp(root) == stamp
+    package = root / "node_modules/katex/package.json"
+    meta = json.loads(package.read_text(encoding="utf-8"))
+    original_package = package.read_text(encoding="utf-8")
+    package.write_text(json.dumps({**meta, "version": meta["version"] + "-other"}))
+    assert hook.katex_stamp(root) != stamp, "a new KaTeX version must empty the cache"
+    package.write_text(original_package, encoding="utf-8")
+    assert hook.katex_stamp(root) == stamp
+
+    server = root / "scripts/rodrigues_site/hooks/katex_server.js"
+    original_server = server.read_text(encoding="utf-8")
+    assert '"\\\\vect": "\\\\boldsymbol{#1}"' in original_server
+    server.write_text(original_server.replace("\\\\boldsymbol{#1}", "\\\\mathbf{#1}"))
+    assert hook.katex_stamp(root) != stamp, "a changed macro must empty the cache"
+    server.write_text(original_server.replace('strict: "error"', 'strict: "warn"'))
+    assert hook.katex_stamp(root) != stamp, "a changed option must empty the cache"
+
+
+def test_other_stamp_misses_everything(tmp_path: Path, hook: Any) -> None:
+    folder = tmp_path / "cache"
+    cache = hook.RenderCache(folder, "stamp-one")
+    cache.put("x", True, "<span>x</span>")
+    assert cache.save()
+    assert hook.RenderCache(folder, "stamp-one").get("x", True) == "<span>x</span>"
+    assert hook.RenderCache(folder, "stamp-two").get("x", True) is None
+    # Only what a build used is kept: a build that used nothing leaves an empty cache.
+    unused = hook.RenderCache(folder, "stamp-one")
+    assert unused.save()
+    assert hook.RenderCache(folder, "stamp-one").get("x", True) is None
+
+
+def test_unreadable_cache_is_ignored(tmp_path: Path, hook: Any) -> None:
+    folder = tmp_path / "cache"
+    folder.mkdir()
+    (folder / "renders.json").write_text('{"stamp": "s", "renders": {"inline:x": ', "utf-8")
+    cache = hook.RenderCache(folder, "s")
+    assert cache.get("x", False) is None
+    cache.put("x", False, "<b>x</b>")
+    assert cache.save()
+    assert hook.RenderCache(folder, "s").get("x", False) == "<b>x</b>"
+
+
+# ---------------------------------------------------------------------------------------
+# What the search index holds of the math (scripts/rodrigues_site/hooks/search_math.py)
+
+
+class TextWithTex(HTMLParser):
+    """The text of a page, each KaTeX formula in it read as its TeX annotation alone."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.chunks: list[str] = []
+        self.depth = 0  # of spans inside the current formula (0: outside any)
+        self.in_annotation = False
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        if tag == "span" and (self.depth or ("class", "katex") in attrs):
+            self.depth += 1
+        self.in_annotation = tag == "annotation" and self.depth > 0
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == "span" and self.depth:
+            self.depth -= 1
+        if tag == "annotation":
+            self.in_annotation = False
+
+    def handle_data(self, data: str) -> None:
+        if not self.depth or self.in_annotation:
+            self.chunks.append(data.strip() if self.in_annotation else data)
+
+
+def text_with_tex(page_html: str) -> str:
+    parser = TextWithTex()
+    parser.feed(page_html)
+    parser.close()
+    return "".join(parser.chunks)
+
+
+def test_formulas_become_their_tex(good: Build) -> None:
+    search = importlib.import_module("rodrigues_site.hooks.search_math")
+    for name in ("index.html", "a.html", "b.html"):
+        page = good.page(name)
+        text = search.katex_as_tex(page)
+        assert '<span class="katex">' not in text, name
+        assert "<math" not in text, name
+        assert "katex-html" not in text, name
+        # The same text as an HTML parser reads with each formula taken as its TeX.
+        assert text_with_tex(text) == text_with_tex(page), name
+        assert (
+            text[: page.index('<span class="katex">')]
+            == page[: page.index('<span class="katex">')]
+        )
+    text = search.katex_as_tex(good.page("b.html"))
+    assert "a^2" in text
+    assert r"e^{i\phi} = \cos\phi + i \sin\phi" in text
+
+
+def test_search_index_holds_each_formula_once_as_tex(tmp_path: Path) -> None:
+    pages = {
+        "index.md": r"""
+            # Home
+
+            The angle $\phi$ and the sum $\sum_{k=0}^{N-1} x_k$ in a sentence.
+
+            $$
+            \cross{\vect{\omega}}\,v = \vect{\omega} \times v
+            \label{eq:cross}
+            $$
+            """
+    }
+    result = build(tmp_path, pages, hooks=(HOOK, SEARCH_HOOK), theme="material")
+    assert result.returncode == 0, result.log
+    index = json.loads((result.site / "search" / "search_index.json").read_text("utf-8"))
+    text = " ".join(doc["text"] for doc in index["docs"])
+    assert r"\sum_{k=0}^{N-1} x_k" in text
+    assert text.count(r"\sum_{k=0}^{N-1} x_k") == 1
+    assert r"\cross{\vect{\omega}}\,v = \vect{\omega} \times v" in text
+    assert "∑" not in text, "KaTeX's rendered characters must not be indexed"
+    assert "ω" not in text
+    assert "ϕ" not in text
+    assert "in a sentence" in text
+    # The page itself still shows KaTeX's output.
+    assert '<span class="katex-html"' in (result.site / "index.html").read_text("utf-8")

@@ -1,0 +1,164 @@
+"""The project's own quality gates, as tests: lint, format, types, spelling and docstrings.
+
+Each tool test runs one tool the way CI would and fails with that tool's output, so a failure
+reads exactly like running the tool by hand. The tools come from the project's lint group.
+The docstring tests read the library's source, which ruff's default rules leave unchecked.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import subprocess
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+import tomllib
+
+from helpers import tool
+
+ROOT = Path(__file__).resolve().parents[2]
+
+CODE = ["src", "scripts", "tests"]
+PROSE = ["docs", "README.md", "CONTRIBUTING.md", "src"]
+LIBRARY = sorted((ROOT / "src" / "rodrigues").glob("*.py"))
+
+
+def run(args: list[str], env: dict[str, str] | None = None) -> None:
+    """Run a tool from the project root; fail with its output when it reports anything."""
+    proc = subprocess.run(
+        args,
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        encoding="utf-8",
+        check=False,
+    )
+    if proc.returncode != 0:
+        command = " ".join([Path(args[0]).name, *args[1:]])
+        output = (proc.stdout + proc.stderr).strip()
+        pytest.fail(f"`{command}` failed (exit {proc.returncode}):\n{output}", pytrace=False)
+
+
+def paths(names: list[str]) -> list[str]:
+    """The paths that exist (a checkout may lack README.md while it is being written)."""
+    return [n for n in names if (ROOT / n).exists()]
+
+
+def test_ruff_check() -> None:
+    run([tool("ruff"), "check", "--no-cache", *paths(CODE)])
+
+
+def test_ruff_format() -> None:
+    # The whole tree, as `ruff format --check .` sees it: the Python sessions of the pages and
+    # of the README (ruff formats the pycon and python blocks of Markdown) as well as the code.
+    run([tool("ruff"), "format", "--check", "--no-cache", "."])
+
+
+def test_mypy_strict() -> None:
+    # One run over src/ and scripts/ (pyproject.toml's files), strict, from one import root.
+    run([tool("mypy"), "--no-incremental"])
+
+
+def sys_path_edits(folders: list[Path]) -> list[str]:
+    """Each line of a Python file under ``folders`` that edits ``sys.path``, as file:line.
+
+    An edit is a call of one of its list methods (``sys.path.insert(...)``), or ``sys.path``
+    or a slice of it assigned to (``sys.path[:0] = ...``, ``sys.path += ...``).
+    """
+
+    def is_sys_path(node: ast.AST) -> bool:
+        return (
+            isinstance(node, ast.Attribute)
+            and node.attr == "path"
+            and isinstance(node.value, ast.Name)
+            and node.value.id == "sys"
+        )
+
+    found = []
+    for folder in folders:
+        for path in sorted(folder.rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                edited = (
+                    isinstance(node, ast.Call)
+                    and isinstance(node.func, ast.Attribute)
+                    and node.func.attr in {"insert", "append", "extend", "remove", "pop"}
+                    and is_sys_path(node.func.value)
+                ) or (
+                    isinstance(node, (ast.Assign, ast.AugAssign))
+                    and any(
+                        is_sys_path(t) or (isinstance(t, ast.Subscript) and is_sys_path(t.value))
+                        for t in (node.targets if isinstance(node, ast.Assign) else [node.target])
+                    )
+                )
+                if edited:
+                    found.append(f"{path.relative_to(folder.parent)}:{node.lineno}")
+    return found
+
+
+def test_one_import_root(tmp_path: Path) -> None:
+    # scripts/ and tests/ import the build code as the installed package rodrigues_site: a
+    # sys.path edit would make a second import root that a reader cannot follow.
+    assert sys_path_edits([ROOT / "scripts", ROOT / "tests"]) == []
+    folder = tmp_path / "edits"
+    folder.mkdir()
+    for edit in ("sys.path.insert(0, here)", "sys.path[:0] = [here]", "sys.path += [here]"):
+        (folder / "edit.py").write_text(f"import sys\nprint(sys.path == [])\n{edit}\n")
+        assert sys_path_edits([folder]) == ["edits/edit.py:3"], edit
+
+
+def test_codespell() -> None:
+    run([tool("codespell"), *paths(PROSE)])
+
+
+def docstring_lines(path: Path) -> Iterator[tuple[int, str]]:
+    """Number and text of every source line of a docstring (or attribute docstring) in a file."""
+    text = path.read_text(encoding="utf-8")
+    lines = text.splitlines()
+    for node in ast.walk(ast.parse(text)):
+        if (
+            isinstance(node, ast.Expr)
+            and isinstance(node.value, ast.Constant)
+            and isinstance(node.value.value, str)
+        ):
+            for number in range(node.lineno, (node.end_lineno or node.lineno) + 1):
+                yield number, lines[number - 1]
+
+
+@pytest.mark.parametrize("path", LIBRARY, ids=lambda p: p.name)
+def test_docstring_lines_within_the_line_limit(path: Path) -> None:
+    # help() shows docstrings as written: a line past ruff's limit wraps in a terminal.
+    with (ROOT / "pyproject.toml").open("rb") as fh:
+        limit = tomllib.load(fh)["tool"]["ruff"]["line-length"]
+    long = [
+        f"{path.name}:{n}: {len(line)} characters"
+        for n, line in docstring_lines(path)
+        if len(line) > limit
+    ]
+    if long:
+        pytest.fail(
+            f"docstring lines over the limit of {limit}:\n" + "\n".join(long), pytrace=False
+        )
+
+
+# A cross-reference whose link text is code and whose target is spelled out again, such as
+# [`exp()`][rodrigues.closed_form.exp]; the short forms are [`exp`][] and [`rodrigues.exp`][].
+LONG_CROSSREF = re.compile(r"\[`[^`\]]+`\]\[[^\]]+\]")
+
+
+@pytest.mark.parametrize("path", LIBRARY, ids=lambda p: p.name)
+def test_docstring_crossrefs_in_the_short_form(path: Path) -> None:
+    found = [
+        f"{path.name}:{n}: {m.group(0)}"
+        for n, line in docstring_lines(path)
+        for m in LONG_CROSSREF.finditer(line)
+    ]
+    if found:
+        pytest.fail(
+            "write [`name`][] for a name in the module's scope and [`rodrigues.name`][] (or "
+            "the full path) otherwise; mkdocstrings' scoped_crossrefs resolves both:\n"
+            + "\n".join(found),
+            pytrace=False,
+        )

@@ -1,0 +1,101 @@
+"""What the site's hooks rely on in other packages, checked so an upgrade fails here, loudly.
+
+Each hook that works around another package says why in its docstring; each test below
+checks the fact the workaround rests on, and its message says what to re-check when it
+fails (the hook may then be simpler, or need a change).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import inspect
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from material.plugins.search.plugin import Parser, SearchPlugin
+from matplotlib import mathtext
+from mkdocs_print_site_plugin import renderer, urls
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def source_hash(function: Callable[..., Any]) -> str:
+    """The first 16 hex digits of the SHA-256 of ``function``'s source."""
+    return hashlib.sha256(inspect.getsource(function).encode()).hexdigest()[:16]
+
+
+def search_text(page_html: str) -> str:
+    """The text Material's search parser keeps of ``page_html`` (all sections joined)."""
+    parser = Parser()
+    parser.feed(page_html)
+    parser.close()
+    return " ".join("".join(section.text) for section in parser.data)
+
+
+def test_search_plugin_indexes_in_page_context() -> None:
+    # scripts/rodrigues_site/hooks/search_math.py hands the search plugin each page's formulas as TeX for
+    # the length of the page_context event only.
+    source = inspect.getsource(SearchPlugin.on_page_context)
+    assert "add_entry_from_context(page)" in source, (
+        "Material's search plugin no longer indexes pages in on_page_context: move the "
+        "handlers of scripts/rodrigues_site/hooks/search_math.py to the event in which it does"
+    )
+
+
+def test_search_exclude_still_stops_at_a_nested_element_of_the_same_tag() -> None:
+    # Why scripts/rodrigues_site/hooks/search_math.py does not mark KaTeX's spans data-search-exclude.
+    page = (
+        '<h1 id="t">T</h1><p>kept <span data-search-exclude>hidden '
+        "<span>inner</span> after-inner</span> end</p>"
+    )
+    text = search_text(page)
+    assert "kept" in text
+    assert "end" in text
+    assert "hidden" not in text
+    assert "after-inner" in text, (
+        "Material's search parser now skips the whole of an element marked "
+        "data-search-exclude, nested spans included: scripts/rodrigues_site/hooks/search_math.py can mark "
+        "each KaTeX formula's MathML and HTML that way instead of swapping page.content"
+    )
+
+
+def test_print_site_anchor_rewriting_is_the_one_replaced() -> None:
+    # scripts/rodrigues_site/hooks/print_page.py replaces urls.update_anchor_ids of mkdocs-print-site-plugin
+    # 2.9 (its ids on headings, sup and li only; its scan quadratic in a line's length).
+    assert source_hash(urls.update_anchor_ids) == "0aee9101114eb8e4", (
+        "mkdocs-print-site-plugin changed urls.update_anchor_ids: re-check whether it now "
+        "rewrites the ids of equations (div) and figures in linear time (then delete the "
+        "override in scripts/rodrigues_site/hooks/print_page.py), else that the override still does all "
+        "the new version does, then update this hash and the pin in pyproject.toml"
+    )
+    # The replacement takes effect only because fix_internal_links looks it up at call time.
+    assert "update_anchor_ids(page_html, page_key)" in inspect.getsource(urls.fix_internal_links)
+    assert renderer.fix_internal_links is urls.fix_internal_links
+    assert not hasattr(renderer, "update_anchor_ids"), (
+        "print-site's renderer imports update_anchor_ids itself: the override in "
+        "scripts/rodrigues_site/hooks/print_page.py must replace it there too"
+    )
+
+
+def test_matplotlib_math_text_parse_is_the_one_shared() -> None:
+    # scripts/rodrigues_site/figures/style.py shares matplotlib 3.11's per-parser cache of parsed math text
+    # across parsers, which is right only while a parse depends on its arguments and the
+    # parser's output type alone.
+    cached = mathtext.MathTextParser.__dict__["_parse_cached"]
+    assert hasattr(cached, "cache_info") or getattr(cached, "_rodrigues_shared", False)
+    from rodrigues_site.figures import style
+
+    original = style._ORIGINAL["_parse_cached"].__wrapped__
+    changed = (
+        "matplotlib changed MathTextParser.{}: re-check that _parse_cached's result depends "
+        "only on its arguments and self._output_type (scripts/rodrigues_site/figures/style.py, "
+        "_share_mathtext_layouts), then update this hash and the pin in pyproject.toml"
+    )
+    assert source_hash(original) == "7605873e8047620d", changed.format("_parse_cached")
+    assert source_hash(mathtext.MathTextParser.parse) == "d49fa84cdacdce61", changed.format(
+        "parse"
+    )
+    assert source_hash(mathtext.MathTextParser.__init__) == "8e26321113a8d403", changed.format(
+        "__init__"
+    )
