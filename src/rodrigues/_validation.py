@@ -59,6 +59,7 @@ entries for a result that grows with ``terms``, and the limits of `rodrigues.err
 
 from __future__ import annotations
 
+import math
 import operator
 from collections.abc import Iterator, Sequence
 from itertools import chain
@@ -83,6 +84,7 @@ __all__ = [
     "first_false",
     "norm_overflow_message",
     "result_dtype",
+    "short",
 ]
 
 _SUPPORTED_FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
@@ -110,8 +112,31 @@ def describe(x: Any) -> str:
             return _unconvertible(x)
         if arr.dtype == object:
             return f"a ragged or mixed {type(x).__name__}"
-        return f"a {type(x).__name__} of shape {arr.shape}"
+        text = _first_text(x, ())
+        held = f" holding {describe(text[0])}{at_index(text[1])}" if text else ""
+        return f"a {type(x).__name__} of shape {arr.shape}{held}"
     return f"{type(x).__name__} {x!r}" if np.isscalar(x) else type(x).__name__
+
+
+def _first_text(x: Any, index: tuple[int, ...]) -> tuple[Any, tuple[int, ...]] | None:
+    """The first string (or bytes) entry of a nested list or tuple and its index, if any."""
+    if isinstance(x, (str, bytes)):
+        return x, index
+    if isinstance(x, (list, tuple)):
+        for i, item in enumerate(x):
+            found = _first_text(item, (*index, i))
+            if found:
+                return found
+    return None
+
+
+def short(value: Any) -> str:
+    """A value for an error message: an integer too long to quote as its order of magnitude."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**20:
+        # math.log10 takes integers of any size, where str() refuses past 4300 digits.
+        sign = "-" if value < 0 else ""
+        return f"an integer of about {sign}1e{math.log10(abs(value)):.0f}"
+    return repr(value)
 
 
 def _unconvertible(x: list[Any] | tuple[Any, ...]) -> str:
@@ -256,6 +281,11 @@ def as_real_array(
     """
     arr = x if type(x) is np.ndarray and x.dtype.isnative else _as_plain_array(x, name)
     kind = arr.dtype.kind
+    if kind == "O" and not isinstance(x, np.ndarray):
+        # numpy keeps integers beyond int64 in a list as Python objects: promote them as any
+        # integer (an array of dtype object stays refused).
+        arr = _promoted_numbers(arr, name)
+        kind = arr.dtype.kind
     if kind in "iu":
         arr = arr.astype(np.float64)
     elif kind == "f":
@@ -281,6 +311,25 @@ def as_real_array(
         msg = f"{name} must be finite; got {arr[where]}{at_index(where)}"
         raise ValueError(msg)
     return arr
+
+
+def _promoted_numbers(arr: NDArray[Any], name: str) -> NDArray[Any]:
+    """An object array of plain numbers (integers beyond int64 among them) as float64; any
+    other object array unchanged (refused by the caller). An integer beyond float64's range
+    is refused, by its order of magnitude."""
+    entries = arr.ravel().tolist()
+    if not entries or not set(map(type, entries)) <= _NUMBERS:
+        return arr
+    try:
+        return np.array(entries, dtype=np.float64).reshape(arr.shape)
+    except OverflowError:
+        i = next(i for i, e in enumerate(entries) if isinstance(e, int) and abs(e) > 2**1024)
+        where = np.unravel_index(i, arr.shape)
+        msg = (
+            f"{name} must have entries representable in float64 (up to about 1.8e308); got "
+            f"{short(entries[i])}{at_index(where)}"
+        )
+        raise ValueError(msg) from None
 
 
 def _check_trailing(shape: tuple[int, ...], trailing: tuple[int, ...], name: str) -> None:
@@ -347,10 +396,10 @@ def as_integer(
         msg = f"{name} must be {want}; got {describe(value)}"
         raise TypeError(msg) from exc
     if number < minimum:
-        msg = f"{name} must be {want}; got {number}"
+        msg = f"{name} must be {want}; got {short(number)}"
         raise ValueError(msg)
     if maximum is not None and number > maximum:
-        msg = f"{name} must be at most {maximum}; got {number}{why}"
+        msg = f"{name} must be at most {maximum}; got {short(number)}{why}"
         raise ValueError(msg)
     return number
 
@@ -377,16 +426,24 @@ def as_choice(value: Any, name: str, choices: tuple[str, ...]) -> str:
     return value
 
 
-def as_tolerance(value: Any, name: str) -> float:
-    """A tolerance that may be 0: a finite, non-negative real scalar."""
+def as_tolerance(value: Any, name: str, *, maximum: float | None = None, why: str = "") -> float:
+    """A tolerance that may be 0: a finite, non-negative real scalar (at most ``maximum``,
+    if given; ``why`` follows the message of a larger one)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(
         value, (int, float, np.integer, np.floating)
     ):
         msg = f"{name} must be a non-negative real number; got {describe(value)}"
         raise TypeError(msg)
-    tol = float(value)
+    try:
+        tol = float(value)
+    except OverflowError:
+        msg = f"{name} must be a finite non-negative number; got {short(value)}"
+        raise ValueError(msg) from None
     if not (np.isfinite(tol) and tol >= 0):
         msg = f"{name} must be a finite non-negative number; got {tol!r}"
+        raise ValueError(msg)
+    if maximum is not None and tol > maximum:
+        msg = f"{name} must be at most {maximum}; got {tol!r}{why}"
         raise ValueError(msg)
     return tol
 

@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues._engine import numpy_defaults
 from rodrigues._numeric import norm_scaled, power_of_two_scale
 from rodrigues._validation import (
     as_real_array,
@@ -54,6 +55,7 @@ __all__ = ["exp", "rotate"]
 _TINY = 2.0**-27
 
 
+@numpy_defaults
 def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     r"""The rotation matrix $R = e^{[\boldsymbol\omega]_\times}$ by Rodrigues' formula.
 
@@ -306,6 +308,7 @@ def _exp_suspect(
     phi[rows] = norm
 
 
+@numpy_defaults
 def rotate(omega: ArrayLike, v: ArrayLike) -> NDArray[np.floating[Any]]:
     r"""Rotate vectors $\mathbf v$ by $e^{[\boldsymbol\omega]_\times}$ without forming the matrix.
 

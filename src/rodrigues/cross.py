@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues._engine import numpy_defaults
 from rodrigues._numeric import norm_scaled
 from rodrigues._validation import (
     as_integer,
@@ -37,6 +38,7 @@ _SKEW_RTOL_EPS = 16.0
 _LARGEST = {4: float(np.finfo(np.float32).max), 8: float(np.finfo(np.float64).max)}
 
 
+@numpy_defaults
 def hat(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     r"""The cross-product matrix $[\boldsymbol\omega]_\times$ of a vector.
 
@@ -90,6 +92,7 @@ def hat(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     return out
 
 
+@numpy_defaults
 def vee(K: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]:
     r"""The vector $\boldsymbol\omega$ of a skew-symmetric matrix $K = [\boldsymbol\omega]_\times$.
 
@@ -189,6 +192,7 @@ def vee(K: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     return out
 
 
+@numpy_defaults
 def axis_angle(omega: ArrayLike) -> tuple[NDArray[np.floating[Any]], NDArray[np.floating[Any]]]:
     r"""Split rotation vectors $\boldsymbol\omega = \phi\,\mathbf n$ into unit axis and angle.
 
@@ -254,9 +258,11 @@ def axis_angle(omega: ArrayLike) -> tuple[NDArray[np.floating[Any]], NDArray[np.
         raise ValueError(msg)
     # The convention for the zero vector: axis e_3.
     unit[norm == 0, 2] = 1.0
-    return unit.astype(w.dtype, copy=False), norm.astype(w.dtype, copy=False)
+    # (asarray: for one vector the norm is a numpy scalar, and an array is promised)
+    return unit.astype(w.dtype, copy=False), np.asarray(norm.astype(w.dtype, copy=False))
 
 
+@numpy_defaults
 def power_coefficients(k: int) -> tuple[int, int]:
     r"""Coefficients $(a, b)$ with $[\mathbf n]_\times^k = a\,[\mathbf n]_\times +
     b\,[\mathbf n]_\times^2$ for a unit vector $\mathbf n$.

@@ -27,6 +27,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues._engine import numpy_defaults
 from rodrigues._validation import (
     as_choice,
     as_flag,
@@ -61,6 +62,7 @@ _SPLIT = 134217729.0
 # Exponents beyond these certainly underflow / overflow once applied to a mantissa in
 # [2^-130, 2^130]; clipping keeps np.ldexp in its int range.
 _EXP_CLIP = 1 << 16
+_R1_IS_X = 2.0**-26
 
 
 # --- double-double arithmetic ------------------------------------------------------------------
@@ -221,6 +223,9 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
     a: _DD = (np.ones(size), np.zeros(size))
     big_e = np.zeros(size, dtype=np.int64)
     s_half = np.sin(0.5 * x)
+    # |r_1(ix)| = 2 sin(x/2), which is x to rounding below 2^-26 (relative correction
+    # x^2/24): taken as x there, since x/2 loses the last bit of a subnormal x.
+    r1 = np.where(x < _R1_IS_X, x, 2.0 * np.abs(s_half))
     two_s2 = _two_prod(2.0 * s_half, s_half)
     acc_re: _DD = two_s2
     acc_im: _DD = (-np.sin(x), np.zeros(size))
@@ -229,7 +234,7 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
     if every:
         out[:, 0] = 1.0
         if nmax >= 1:
-            out[:, 1] = 2.0 * np.abs(s_half)
+            out[:, 1] = r1
     store: list[tuple[_DD, _I64]] = [(a, big_e.copy())]
     head_last = np.zeros(size)
     for k in range(1, nmax + 1):
@@ -259,7 +264,7 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
         if nmax == 0:
             return np.ones(size)
         if nmax == 1:
-            return 2.0 * np.abs(s_half)
+            return r1
         tail_part = x <= nmax
         result: _F64 = np.array(head_last, dtype=np.float64)
         if tail_part.any():
@@ -331,6 +336,7 @@ def _as_result(values: _F64, like: _FloatArray) -> _FloatArray:
         return np.asarray(values.astype(like.dtype, copy=False))
 
 
+@numpy_defaults
 def truncation_error(
     phi: ArrayLike, terms: int, norm: Norm = "spectral", *, every: bool = False
 ) -> _FloatArray:
@@ -441,13 +447,14 @@ def truncation_error(
     return _as_result(values, x_in)
 
 
-def _log_power_over_factorial(x: _F64, n: _I64) -> _F64:
+def _log_power_over_factorial(x: _F64, n: _I64 | _F64) -> _F64:
     """log(x^n / n!) in float64 (about 1e-15 relative; used for sizes, not for results)."""
     lg = np.array([math.lgamma(float(k) + 1.0) for k in n.ravel()]).reshape(n.shape)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(n == 0, 0.0, n * np.log(x) - lg)
 
 
+@numpy_defaults
 def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
     r"""The Lagrange bound $|\phi|^N / N!$ on the truncation error (spectral norm).
 
@@ -512,6 +519,7 @@ def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
 TERMS_NEEDED_MAX_ANGLE = 1e4
 
 
+@numpy_defaults
 def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray[np.int64]:
     r"""The number of terms from which on the series is within ``tol`` of the rotation.
 
@@ -720,6 +728,7 @@ _SCAN_WINDOW = 64
 _CHUNK = 2**21
 
 
+@numpy_defaults
 def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -> _FloatArray:
     r"""A model of the rounding error of the summed series, $c\,\varepsilon\max_{k<N}\phi^k/k!$.
 
@@ -736,7 +745,9 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
     Returns
     -------
     numpy.ndarray
-        The modelled error (spectral norm), shape and dtype of ``phi``; 0 for $N = 0$.
+        The modelled error (spectral norm), shape and dtype of ``phi``; 0 for $N = 0$, and
+        ``inf`` where it is above the largest float of the dtype (for example at
+        $\phi = 10^{10}$, $N = 10^{11}$, whose largest term is beyond ``float64``).
 
     Raises
     ------
@@ -754,17 +765,15 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
     size 1 that absolute error stays. The largest term is at $k = \lfloor|\phi|\rfloor$ once
     $N > |\phi|$ (about $e^{|\phi|}/\sqrt{2\pi|\phi|}$), so the modelled error reaches 1 near
     $|\phi| \approx 38.6$, whatever the number of terms. The constant is $c = 1$
-    (``ROUNDING_MODEL_CONSTANT``): over $\phi \in [0.1, 40]$ the spectral norm of the error of
+    (``ROUNDING_MODEL_CONSTANT``), fitted to the spectral norm of the error of
     ``expm_series(hat(omega), N)`` against the exact truncated series (high-precision
     [`rodrigues.reference.expm_series_reference`][]), with $N$ large enough that the truncation
-    is negligible, was between 0.06 and 1.4 times this model for 60 angles (geometric mean
-    0.64), and between 0.35 and 1.4 for $\phi \ge 5$, where the large terms dominate (below
-    $\phi \approx 1$ the error is a fraction of one rounding and the model, $\varepsilon$, is
-    an upper estimate). The test suite checks the factor $[1/20, 4]$ over $[0.1, 40]$ and
-    $[1/4, 2]$ for $\phi \ge 5$. The same constant fits ``float32`` with its own
-    $\varepsilon = 2^{-23}$ (ratios 0.3 to 1.3 over 20 angles in $[0.1, 20]$). The actual error
-    fluctuates with the rounding of the individual terms: read the model as an order of
-    magnitude.
+    is negligible. The test suite holds that error between $1/20$ and $4$ times this model for
+    $\phi \in [0.1, 40]$, and between $1/4$ and $2$ times for $\phi \ge 5$, where the large
+    terms dominate (below $\phi \approx 1$ the error is a fraction of one rounding and the
+    model, $\varepsilon$, is an upper estimate); the same constant serves ``float32`` with its
+    own $\varepsilon = 2^{-23}$. The actual error fluctuates with the rounding of the
+    individual terms: read the model as an order of magnitude.
 
     References
     ----------
@@ -790,7 +799,8 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
     if n_terms == 0:
         return _as_result(np.zeros(x.shape), x_in)
     # phi^k/k! grows while k < phi: its maximum over k < N is at k = min(N - 1, floor(phi))
-    k = np.minimum(n_terms - 1, np.floor(x)).astype(np.int64)
+    # (as floats: N - 1 and floor(phi) may be beyond int64, and the model is then inf anyway)
+    k = np.minimum(float(n_terms - 1), np.floor(x))
     with np.errstate(over="ignore"):
         largest = np.exp(_log_power_over_factorial(np.where(k == 0, 1.0, x), k))
         values = ROUNDING_MODEL_CONSTANT * eps_f * largest

@@ -26,10 +26,21 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues._engine import numpy_defaults
 from rodrigues._numeric import power_of_two_scale
 from rodrigues._validation import as_real_array, as_tolerance, at_index
 
-__all__ = ["log", "project_to_rotation"]
+__all__ = ["MAX_ATOL", "log", "project_to_rotation"]
+
+#: The largest ``atol`` that `log` accepts. Up to it, every accepted matrix has a finite
+#: logarithm (for NaN, the small-angle branch would need a sine above 1 with
+#: tr R > 1 + 2 sqrt(3), so a diagonal entry above 1.48 and |R^T R - I| > 1.2); beyond it a
+#: matrix accepted could be far from every rotation, and its logarithm would mean nothing.
+MAX_ATOL = 0.5
+_ATOL_WHY = (
+    ": a matrix that far from orthogonal is near no one rotation; call "
+    "project_to_rotation(R) first for the rotation nearest to it"
+)
 
 # Below phi = pi/6, f = phi/(2 sin phi) is asin(s)/(2s) with s = sin(phi) = ||vee(R - R^T)||/2:
 # its sensitivity to the rounding of s is only s^2/3, and it avoids the trace, whose rounding,
@@ -84,6 +95,7 @@ def _default_atol(dtype: np.dtype[Any]) -> float:
     return tol
 
 
+@numpy_defaults
 def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]:
     r"""The rotation vector $\boldsymbol\omega$, $\|\boldsymbol\omega\| \le \pi$, with
     $e^{[\boldsymbol\omega]_\times} = R$.
@@ -98,7 +110,9 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         $\sqrt{\varepsilon}$ for the dtype of ``R`` ($1.5 \times 10^{-8}$ for ``float64``,
         $3.5 \times 10^{-4}$ for ``float32``): rotations computed in floating point are
         orthogonal to a few $\varepsilon$, so anything farther is not a rotation (pass it
-        through [`project_to_rotation`][] first if it is one only approximately).
+        through [`project_to_rotation`][] first if it is one only approximately). At most
+        $1/2$ (``rodrigues.inverse.MAX_ATOL``), below which every accepted matrix has a
+        finite logarithm.
 
     Returns
     -------
@@ -113,9 +127,9 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     TypeError
         If ``R`` is not real numeric data.
     ValueError
-        If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative,
-        or if some matrix is not a rotation within ``atol``: the message gives the measured
-        $\max |R^T R - I|$ or $\det R$ and the batch index.
+        If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative
+        or above ``MAX_ATOL`` ($1/2$), or if some matrix is not a rotation within ``atol``:
+        the message gives the measured $\max |R^T R - I|$ or $\det R$ and the batch index.
 
     Notes
     -----
@@ -205,7 +219,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         tol = _default_atol(r.dtype)
     else:
         try:
-            tol = as_tolerance(atol, "atol")
+            tol = as_tolerance(atol, "atol", maximum=MAX_ATOL, why=_ATOL_WHY)
         except (TypeError, ValueError):
             as_real_array(r, "R", trailing=(3, 3))
             raise
@@ -736,6 +750,10 @@ def _nearest_skew_sign(r: NDArray[np.float64], n: NDArray[np.float64]) -> float:
     return -1.0 if dot < 0 else 1.0
 
 
+# The singular values of a float64 SVD are correct to a few eps times the largest.
+_SVD_ROUNDING = 4.0 * float(np.finfo(np.float64).eps)
+
+
 def _unscaled(s: NDArray[np.float64], exponent: NDArray[Any]) -> NDArray[np.float64]:
     """The (k, 3) singular values of the matrices M, from those of M scaled by 2^-exponent."""
     with np.errstate(over="ignore"):
@@ -743,6 +761,7 @@ def _unscaled(s: NDArray[np.float64], exponent: NDArray[Any]) -> NDArray[np.floa
     return values
 
 
+@numpy_defaults
 def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
     r"""The rotation nearest to each matrix $M$ (in the Frobenius norm).
 
@@ -763,19 +782,33 @@ def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
     TypeError
         If ``M`` is not real numeric data.
     ValueError
-        If ``M`` does not have shape ``(..., 3, 3)``, is not finite, or has rank below 2
-        (then infinitely many rotations are equally near, and none is returned). Any scale
-        is accepted: the matrix is scaled by a power of two (exact) before its singular
-        value decomposition, which does not change the nearest rotation.
+        If ``M`` does not have shape ``(..., 3, 3)``, is not finite, or its nearest rotation
+        is not unique (the criterion of the Notes; then several rotations are equally near,
+        and none is returned). Any scale is accepted: the matrix is scaled by a power of two
+        (exact) before its singular value decomposition, which does not change the nearest
+        rotation.
 
     Notes
     -----
     This solves the orthogonal Procrustes problem restricted to rotations (Kabsch, 1976;
     Umeyama, 1991): among all rotations $Q$, $\|M - Q\|_F$ is least for the one above. The
     third singular vector's sign is flipped when $\det(UV^T) = -1$ so that the result is a
-    rotation and not a reflection. For a matrix within $\delta$ of a rotation the result is
-    within about $\delta$ of $M$, and it is the rotation whose logarithm
-    [`rodrigues.reference.log_reference`][] computes.
+    rotation and not a reflection.
+
+    Uniqueness: with singular values $\sigma_1 \ge \sigma_2 \ge \sigma_3 \ge 0$, the
+    nearest rotation is unique if and only if
+    $\sigma_2 + \operatorname{sign}(\det M)\,\sigma_3 > 0$. Minimising $\|M - Q\|_F$
+    is maximising $\operatorname{tr}(W\Sigma)$ over $W = U^T Q V$ with $\det W =
+    \det(UV^T)$: for $\det M > 0$ the maximum $\sigma_1 + \sigma_2 + \sigma_3$ is reached
+    at $W = I$ alone unless $\sigma_2 = \sigma_3 = 0$ (rank below 2); for $\det M < 0$ the
+    maximum $\sigma_1 + \sigma_2 - \sigma_3$ is reached at $\operatorname{diag}(1, 1, -1)$
+    alone unless $\sigma_2 = \sigma_3$ (so $-I$ and $\operatorname{diag}(2, 1, -1)$ are
+    refused, and $\operatorname{diag}(1, 10^{-15}, 10^{-15})$, whose nearest rotation is $I$,
+    is not); at $\det M = 0$ both read $\sigma_2 > 0$. It is applied with the
+    decomposition's rounding: refused where that sum is at most $4\varepsilon\sigma_1$.
+
+    For a matrix within $\delta$ of a rotation the result is within about $\delta$ of $M$,
+    and it is the rotation whose logarithm [`rodrigues.reference.log_reference`][] computes.
 
     References
     ----------
@@ -799,20 +832,24 @@ def project_to_rotation(M: ArrayLike) -> NDArray[np.floating[Any]]:
     # matrices in range.
     exponent = power_of_two_scale(m64.reshape((*m64.shape[:-2], 9)))
     u, s, vt = np.linalg.svd(np.ldexp(m64, -exponent[..., None, None]))
-    scale = s[..., :1]
-    degenerate = s[..., 1] <= 8.0 * np.finfo(np.float64).eps * scale[..., 0]
+    # sign(det M) = det(U V^T) = +-1.
+    d = np.where(np.linalg.det(u) * np.linalg.det(vt) < 0, -1.0, 1.0)
+    # The uniqueness criterion of the Notes, up to the decomposition's own rounding.
+    gap = s[..., 1] + d * s[..., 2]
+    degenerate = gap <= _SVD_ROUNDING * s[..., 0]
     if degenerate.any():
         i = int(np.flatnonzero(degenerate.reshape(-1))[0])
         where = _where(i, m.shape[:-2])
+        sign = "+" if d.reshape(-1)[i] > 0 else "-"
         msg = (
-            "M must be close to a rotation (rank 3, or at least 2); got singular values "
-            f"{np.array2string(_unscaled(s, exponent)[i], precision=3)}{where}: the nearest "
-            "rotation is not unique"
+            "M must have a unique nearest rotation (sigma_2 + sign(det M) sigma_3 > 0 for its "
+            "singular values sigma_1 >= sigma_2 >= sigma_3); got singular values "
+            f"{np.array2string(_unscaled(s, exponent)[i], precision=3)} and det M of sign "
+            f"{sign}{where}: the nearest rotation is not unique"
         )
         raise ValueError(msg)
-    # det(U V^T) = +-1: flip the last singular vector when it is -1 (a reflection).
-    d = np.linalg.det(u) * np.linalg.det(vt)
-    u[..., :, 2] *= np.where(d < 0, -1.0, 1.0)[..., None]
+    # Flip the last singular vector where det(U V^T) = -1 (a reflection).
+    u[..., :, 2] *= d[..., None]
     q = u @ vt
     # One Newton-Schulz step Q <- Q (3I - Q^T Q)/2 removes the SVD's own orthogonality error
     # (a few eps) to second order, leaving Q orthogonal to rounding.

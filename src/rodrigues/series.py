@@ -42,6 +42,7 @@ from typing import Any, NoReturn
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues._engine import numpy_defaults
 from rodrigues._numeric import norm_scaled
 from rodrigues._validation import (
     as_real_array,
@@ -130,6 +131,7 @@ def _check_scalar_sum(
     )
 
 
+@numpy_defaults
 def expm_series(A: ArrayLike, terms: int) -> _FloatArray:
     r"""The truncated Taylor series $S_N(A) = \sum_{k=0}^{N-1} A^k / k!$ of $e^A$.
 
@@ -279,6 +281,7 @@ def _alternating_sum(
     return np.asarray(total)
 
 
+@numpy_defaults
 def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
     r"""The partial sum $s_N(\phi) = \sum_{k < N,\ k \text{ odd}} (-1)^{(k-1)/2} \phi^k / k!$.
 
@@ -328,6 +331,7 @@ def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
     return _alternating_sum(x, as_terms(terms), 1, "phi", "phi")
 
 
+@numpy_defaults
 def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
     r"""The partial sum $c_N(\phi) = \sum_{2 \le k < N,\ k \text{ even}} (-1)^{k/2+1}\phi^k/k!$.
 
@@ -375,6 +379,7 @@ def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
     return _alternating_sum(x, as_terms(terms), 0, "phi", "phi")
 
 
+@numpy_defaults
 def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     r"""The regrouped series $I + s_N(\phi)[\mathbf n]_\times + c_N(\phi)[\mathbf n]_\times^2$.
 
@@ -459,6 +464,7 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
     return eye + s[..., None, None] * k1 + c[..., None, None] * k2
 
 
+@numpy_defaults
 def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
     r"""The partial sum $\sum_{k=0}^{N-1} (i\phi)^k / k!$ of Euler's $e^{i\phi}$.
 
@@ -507,6 +513,7 @@ def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
     return _euler_sums(x, as_terms(terms), keep_all=False)
 
 
+@numpy_defaults
 def euler_partial_sums(phi: ArrayLike, terms: int) -> _ComplexArray:
     r"""All the partial sums $S_0, S_1, \dots, S_N$ of Euler's series, in one array.
 

@@ -270,7 +270,7 @@ def test_project_bad_input(bad: object, error: type[Exception], text: str) -> No
 
 
 def test_project_refuses_rank_deficient() -> None:
-    with pytest.raises(ValueError, match=r"M must be close to a rotation .* not unique"):
+    with pytest.raises(ValueError, match=r"M must have a unique nearest rotation .* not unique"):
         project_to_rotation(np.diag([1.0, 0.0, 0.0]))
 
 
@@ -297,7 +297,7 @@ def test_project_fixes_the_determinant_and_batches() -> None:
     assert np.allclose(np.swapaxes(q, -1, -2) @ q, np.eye(3), rtol=0, atol=8 * EPS)
     assert np.allclose(np.linalg.det(q), 1.0, rtol=0, atol=8 * EPS)
     # a reflection is mapped to a rotation, and rotations are left alone
-    flip = project_to_rotation(np.diag([1.0, 1.0, -1.0]))
+    flip = project_to_rotation(np.diag([3.0, 2.0, -1.0]))
     assert np.allclose(np.linalg.det(flip), 1.0)
     r = exp([0.5, -0.2, 1.0])
     assert np.abs(project_to_rotation(r) - r).max() <= 4 * EPS
@@ -470,8 +470,10 @@ def test_project_refuses_rank_deficient_naming_where() -> None:
     m = np.broadcast_to(np.eye(3), (2, 2, 3, 3)).copy()
     m[1, 0] = np.diag([np.pi / 4, 0.0, 0.0])  # in [1/2, 1): no scaling before the SVD
     msg = (
-        "M must be close to a rotation (rank 3, or at least 2); got singular values "
-        "[0.785 0.    0.   ] at index (1, 0): the nearest rotation is not unique"
+        "M must have a unique nearest rotation (sigma_2 + sign(det M) sigma_3 > 0 for its "
+        "singular values sigma_1 >= sigma_2 >= sigma_3); got singular values "
+        "[0.785 0.    0.   ] and det M of sign + at index (1, 0): the nearest rotation is "
+        "not unique"
     )
     with pytest.raises(ValueError, match="^" + re.escape(msg) + "$"):
         project_to_rotation(m)
@@ -494,7 +496,7 @@ def test_log_refuses_a_matrix_that_is_not_orthogonal_saying_what_to_do() -> None
 def test_project_to_rotation_reports_the_singular_values_of_the_given_matrix() -> None:
     # The SVD runs on M scaled by a power of two; the message gives M's own singular values.
     for scale in (8.0, 2.0**600, 2.0**-600):
-        with pytest.raises(ValueError, match="rank 3, or at least 2") as caught:
+        with pytest.raises(ValueError, match="a unique nearest rotation") as caught:
             project_to_rotation(np.diag([scale, 0.0, 0.0]))
         shown = caught.value.args[0].split("singular values [")[1].split("]")[0].split()
         assert float(shown[0]) == pytest.approx(scale, rel=1e-3)

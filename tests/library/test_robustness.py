@@ -536,11 +536,17 @@ def test_project_to_rotation(case: tuple[np.ndarray[Any, Any], float]) -> None:
     M, _ = case
     result = call(rodrigues.project_to_rotation, M, names=("M",))
     singular_values = np.linalg.svd(M, compute_uv=False)
+    # The nearest rotation is unique iff s2 + sign(det M) s3 > 0 (special orthogonal
+    # Procrustes): refused only near where that fails, accepted only away from it.
+    s1, s2, s3 = singular_values
+    margin = s2 + math.copysign(1.0, np.linalg.det(M)) * s3
     if isinstance(result, Refused):
-        assert singular_values[1] <= 1e-10 * max(singular_values[0], 1e-300), (
-            f"project_to_rotation refused a matrix of rank >= 2 (singular values {singular_values})"
+        assert margin <= 1e-10 * max(s1, 1e-300), (
+            f"project_to_rotation refused a matrix with a unique nearest rotation "
+            f"(singular values {singular_values})"
         )
         return
+    assert margin > 1e-17 * s1, f"accepted a matrix with no unique nearest rotation: {M!r}"
     assert_rotations(result, 32 * EPS64, "project_to_rotation(M)")
     # Nearest rotation: no rotation is closer (check against the polar factor when det > 0,
     # and against the SVD construction with the sign fix otherwise).
@@ -552,7 +558,6 @@ def test_project_to_rotation(case: tuple[np.ndarray[Any, Any], float]) -> None:
     # The nearest rotation is unique when det(U V^T) = +1 (and rank >= 2); when it is -1, only
     # if the two smallest singular values differ (diag(1, 1, -1) is as near to diag(1, 1, 1)
     # as to diag(-1, 1, -1)).
-    s1, s2, s3 = singular_values
     unique = D[2, 2] > 0 or s2 - s3 > 1e-6 * s1
     if unique and s2 > 1e-6 * s1 and s3 > 1e-6 * s1:
         assert np.allclose(result, best, atol=1e-8 * (1 + 1 / singular_values[2])), (
