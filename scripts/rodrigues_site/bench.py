@@ -610,6 +610,63 @@ def half_turn_rows(repeats: int) -> list[dict[str, Any]]:
     return rows
 
 
+def near_half_turns(n: int, seed: int = 5) -> dict[str, np.ndarray]:
+    """Rotation matrices a few units in the last place off an exact half turn, as scipy and
+    rounding make them: from quaternions (1, ~1e-15, ~1e-15, ~1e-35), and diag(-1, -1, 1) with
+    entries of about 1e-15 off the diagonal."""
+    rng = np.random.default_rng(seed)
+    tiny = rng.normal(size=(n, 3)) * [1e-15, 1e-15, 1e-35]
+    quaternions = np.column_stack([np.ones(n), tiny])
+    off = rng.normal(size=(n, 3, 3)) * 1e-15 * (1.0 - np.eye(3))
+    return {
+        "from_quat([1, ~1e-15, ~1e-15, ~1e-35])": Rotation.from_quat(quaternions).as_matrix(),
+        "diag(-1, -1, 1) + ~1e-15 off the diagonal": np.diag([-1.0, -1.0, 1.0]) + off,
+    }
+
+
+def exact_fallbacks(r: np.ndarray) -> int:
+    """How many matrices of r log decides by its exact rational sign test (counted by wrapping
+    the library's private function for the length of one call)."""
+    from rodrigues import inverse
+
+    count = 0
+    exact = inverse._nearest_skew_sign
+
+    def counted(*args: Any) -> float:
+        nonlocal count
+        count += 1
+        return exact(*args)
+
+    inverse._nearest_skew_sign = counted
+    try:
+        log(r)
+    finally:
+        inverse._nearest_skew_sign = exact
+    return count
+
+
+def near_half_turn_rows(repeats: int, samples: int) -> list[dict[str, Any]]:
+    """log at N = 5000 near half turns as scipy makes them beside ordinary rotations, and how
+    many per million of such matrices reach the exact fallback (over ``samples`` of them)."""
+    n = 5000
+    rng = np.random.default_rng(11)
+    cases = {"ordinary rotations": exp(rng.normal(size=(n, 3))), **near_half_turns(n)}
+    rows: list[dict[str, Any]] = []
+    for case, r in cases.items():
+        progress(f"log at {case}, N = {n:,}")
+        o, s = per_item_ns(partial(log, r), partial(_scipy_log, r), n, repeats, 1)
+        row = {"case": case, "n": n, "ours_ns": o, "scipy_ns": s, "ratio": o / s}
+        if case != "ordinary rotations":
+            many = near_half_turns(samples, seed=12)[case]
+            row["exact_per_million"] = exact_fallbacks(many) * 1e6 / samples
+            row["samples"] = samples
+        rows.append(row)
+    base = rows[0]["ours_ns"]
+    for row in rows:
+        row["ours_vs_ordinary"] = row["ours_ns"] / base
+    return rows
+
+
 def memory_rows() -> list[dict[str, Any]]:
     rng = np.random.default_rng(3)
     rows = []
@@ -816,6 +873,23 @@ def render(results: dict[str, Any]) -> str:
     out.append("")
     out.append(markdown_table(["case", "ours", "scipy", "ours/scipy", "ours/ordinary"], rows))
     out.append("")
+    if "near_half_turn" in results:
+        rows = [
+            [
+                f"{r['case']}, N = {r['n']:,}",
+                f"{r['ours_ns']:,.0f}",
+                f"{r['scipy_ns']:,.0f}",
+                f"{r['ratio']:.2f}",
+                f"{r['ours_vs_ordinary']:.2f}",
+                f"{r['exact_per_million']:g}" if "exact_per_million" in r else "-",
+            ]
+            for r in results["near_half_turn"]
+        ]
+        out.append("log near half turns as scipy makes them, ns per matrix")
+        out.append("")
+        header = ["case", "ours", "scipy", "ours/scipy", "ours/ordinary", "exact fallback / 1e6"]
+        out.append(markdown_table(header, rows))
+        out.append("")
     rows = [
         [
             f"{r['function']}, N = {r['n']:,}",
@@ -885,6 +959,7 @@ def main() -> None:
     results["speed"] = speed_rows(args.quick, repeats)
     results["floor"] = floor_rows(results["speed"], repeats)
     results["half_turn"] = half_turn_rows(repeats)
+    results["near_half_turn"] = near_half_turn_rows(repeats, 10**5 if args.quick else 10**6)
     results["memory"] = memory_rows()
     results["accuracy"] = accuracy_rows(samples, k)
     results["machine"] = {

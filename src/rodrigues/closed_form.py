@@ -294,7 +294,9 @@ def _exp_suspect(
     Which rows are redone depends on each row alone (its own squares overflowed), so a
     vector gets the same bits in any batch and alone.
     """
-    as_real_array(w, "omega")  # raises for a NaN or an infinity, naming where
+    if not np.isfinite(wt).all():
+        # Only on the way to the error: the whole input is read again for the message.
+        as_real_array(w, "omega")  # raises for a NaN or an infinity, naming where
     phi = views[4]
     with np.errstate(over="ignore"):
         _norm_squared(wt, views)

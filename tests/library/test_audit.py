@@ -247,3 +247,23 @@ def test_rounding_error_model_takes_any_number_of_terms() -> None:
     # Past N > phi the largest term is at k = floor(phi) however many terms are summed.
     assert float(R.rounding_error_model(30.0, 10**20)) == float(R.rounding_error_model(30.0, 31))
     assert float(R.rounding_error_model(30.0, 2**70)) == float(R.rounding_error_model(30.0, 100))
+
+
+def test_exp_of_huge_norms_reads_its_input_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    # Work linear in the batch: the input is validated once, not again in every block whose
+    # squares overflow (which made the work grow with the square of the batch).
+    from rodrigues import closed_form
+
+    calls = 0
+    validate = closed_form.as_real_array
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        nonlocal calls
+        calls += 1
+        return validate(*args, **kwargs)
+
+    monkeypatch.setattr(closed_form, "as_real_array", counted)
+    w = np.random.default_rng(3).normal(size=(5 * closed_form._BLOCK, 3)) * 1e200
+    r = R.exp(w)
+    assert calls == 1
+    assert np.isfinite(r).all()
