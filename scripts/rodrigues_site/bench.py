@@ -632,10 +632,10 @@ def exact_fallbacks(r: np.ndarray) -> int:
     count = 0
     exact = inverse._nearest_skew_sign
 
-    def counted(*args: Any) -> float:
+    def counted(r: np.ndarray, n: np.ndarray) -> float:
         nonlocal count
         count += 1
-        return exact(*args)
+        return exact(r, n)
 
     inverse._nearest_skew_sign = counted
     try:
