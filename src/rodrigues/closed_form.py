@@ -32,6 +32,7 @@ rounding error; integer input is promoted to ``float64``. Everything else is ref
 
 from __future__ import annotations
 
+import math
 import threading
 from typing import Any
 
@@ -55,7 +56,6 @@ __all__ = ["exp", "rotate"]
 _TINY = 2.0**-27
 
 
-@numpy_defaults
 def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     r"""The rotation matrix $R = e^{[\boldsymbol\omega]_\times}$ by Rodrigues' formula.
 
@@ -102,10 +102,13 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     against a 60-digit reference; the page [Performance and accuracy](../performance.md)
     shows the errors and the speed beside SciPy's.
 
-    One kernel serves a single vector and every batch: each vector takes the same operations,
-    whatever its angle and the size of its batch, so ``exp(w)`` and ``exp(w[None])[0]`` are
-    the same bits. Batches are evaluated in blocks of 4096 vectors with preallocated
-    buffers, so that the temporary memory does not grow with the batch.
+    Each vector takes the same operations, whatever its angle and the size of its batch, so
+    ``exp(w)`` and ``exp(w[None])[0]`` are the same bits: a batch runs them as ufuncs on
+    blocks of 4096 vectors with preallocated buffers (the temporary memory does not grow with
+    the batch), and a single ``float64`` vector with components up to $2^{511}$ in size runs
+    the same operations, in the same order, on Python floats (with numpy's own tangent),
+    which skips the fixed cost of some forty ufunc calls. The tests hold the two to the same
+    bits.
 
     References
     ----------
@@ -128,6 +131,17 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     True
     """
     w = as_real_array(omega, "omega", trailing=(3,), finite=False)
+    if w.shape == (3,) and w.dtype == np.float64:
+        w0, w1, w2 = w.tolist()
+        # (a NaN fails its comparison and takes the batch path, which refuses it)
+        if abs(w0) <= _HUGE and abs(w1) <= _HUGE and abs(w2) <= _HUGE:
+            return np.array(_exp_one(w0, w1, w2)).reshape(3, 3)
+    return _exp_batch(w)
+
+
+@numpy_defaults
+def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
+    """`exp()` of validated vectors, in blocks through `_exp_kernel()`."""
     shape = w.shape[:-1]
     flat = w.reshape(-1, 3)
     n = flat.shape[0]
@@ -271,6 +285,31 @@ def _exp_kernel(
     np.add(y01, l20, out=r37)
     np.add(y2, lin1, out=r2)
     np.subtract(y2, lin1, out=r6)
+
+
+def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
+    """`_exp_kernel()` for one vector of components at most 2^511 in size, in Python floats:
+    the same operations in the same order (numpy's own tangent, IEEE arithmetic and square
+    root), so the same bits, without the cost of some forty ufunc calls on one element.
+    Python floats neither warn nor raise on underflow, whatever numpy's error state."""
+    phi = math.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
+    h = max(phi * 0.5, _TINIEST)
+    k = float(np.tan(h)) / h
+    u0, u1, u2 = k * w0, k * w1, k * w2
+    c0, c1, c2 = u0 * 0.5, u1 * 0.5, u2 * 0.5
+    s0, s1, s2 = c0 * u0, c1 * u1, c2 * u2
+    x0, x1, x2 = s1 + s2, s0 + s2, s0 + s1
+    y0, y1, y2 = s0 + 2.0, s1 + 2.0, s2 + 2.0
+    e0, e1, e2 = 2.0 / (x0 + y0), 2.0 / (x1 + y1), 2.0 / (x2 + y2)
+    r00 = math.copysign(1.0 - min(x0, y0) * e0, y0 - x0)
+    r11 = math.copysign(1.0 - min(x1, y1) * e1, y1 - x1)
+    r22 = math.copysign(1.0 - min(x2, y2) * e2, y2 - x2)
+    l0, l1, l2 = u0 * e0, u1 * e1, u2 * e2
+    p0, p1, p2 = l0 * c1, l1 * c2, l2 * c0
+    return [r00, p0 - l2, p2 + l1, p0 + l2, r11, p1 - l0, p2 - l1, p1 + l0, r22]
+
+
+_TINIEST = float(np.finfo(np.float64).smallest_subnormal)
 
 
 def _norm_squared(wt: NDArray[np.float64], views: tuple[NDArray[np.float64], ...]) -> None:

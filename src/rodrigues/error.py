@@ -570,8 +570,8 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     terms (at $|\phi| = 10^4$ with the smallest positive ``tol``, $5 \times 10^{-324}$;
     smaller tolerances do not exist in ``float64``), and the errors are tabulated for chunks
     of at most $2^{21}$ entries, so the memory does not grow with the batch. The time grows
-    linearly with the number of distinct angles: about 0.1 to 0.3 s for one angle near
-    $10^4$.
+    linearly with the number of distinct angles, and for each with the number of terms
+    searched, at most the 27912 above.
 
     Examples
     --------

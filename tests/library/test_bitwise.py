@@ -98,3 +98,29 @@ def test_the_mixes_reach_every_branch() -> None:
     assert ((angles > np.pi / 6) & (angles < 2 * np.pi / 3)).any()
     assert (angles > 3.14).any()
     assert (r == np.swapaxes(r, -1, -2)).all(axis=(-2, -1)).any()
+
+
+def test_one_vector_takes_the_python_float_path_with_the_batch_bits(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # A single float64 vector below 2^511 is evaluated on Python floats, a batch by ufuncs:
+    # the same operations in the same order, so the same bits, over every regime and many
+    # random angles and magnitudes.
+    rng = np.random.default_rng(12)
+    w = np.concatenate(
+        [
+            mixed_vectors(2000, seed=5),
+            rng.normal(size=(20000, 3)) * 10.0 ** rng.uniform(-320, 150, (20000, 1)),
+            rng.normal(size=(5000, 3)) * rng.uniform(0, 4 * np.pi, (5000, 1)),
+        ]
+    )
+    batched = exp(w)
+    single = np.abs(w).max(axis=-1) <= 2.0**511
+    assert single.sum() > 25000
+
+    def no_batch(*args: object) -> None:
+        raise AssertionError("a single float64 vector went through the batch kernel")
+
+    monkeypatch.setattr(closed_form, "_exp_batch", no_batch)
+    for i in np.flatnonzero(single):
+        assert same_bits(exp(w[i]), batched[i]), (i, w[i])
