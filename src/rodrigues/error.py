@@ -27,6 +27,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues import _double_double as dd
 from rodrigues._engine import numpy_defaults
 from rodrigues._validation import (
     as_choice,
@@ -57,93 +58,10 @@ ROUNDING_MODEL_CONSTANT = 1.0
 # Stop summing a tail once what is left is below 2^-110 of the sum: below the double-double
 # working precision (2^-106), so the tail is complete to the precision it is carried in.
 _TAIL_STOP = 2.0**-110
-# Veltkamp's splitting constant for float64: 2^27 + 1.
-_SPLIT = 134217729.0
 # Exponents beyond these certainly underflow / overflow once applied to a mantissa in
 # [2^-130, 2^130]; clipping keeps np.ldexp in its int range.
 _EXP_CLIP = 1 << 16
 _R1_IS_X = 2.0**-26
-
-
-# --- double-double arithmetic ------------------------------------------------------------------
-# A double-double number is a pair (hi, lo) of float64 with |lo| <= ulp(hi)/2 and value
-# hi + lo: about 106 bits of significand. The error-free transformations are Knuth's TwoSum
-# and Dekker's TwoProduct (with Veltkamp's split); see T. J. Dekker, "A floating-point
-# technique for extending the available precision", Numerische Mathematik 18 (1971), and
-# Y. Hida, X. S. Li and D. H. Bailey, "Algorithms for quad-double precision floating point
-# arithmetic", ARITH 15 (2001).
-# Every operand here is scaled to a modest range first, so the split cannot overflow.
-
-_DD = tuple[_F64, _F64]
-
-
-def _two_sum(a: _F64, b: _F64) -> _DD:
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
-
-
-def _quick_two_sum(a: _F64, b: _F64) -> _DD:
-    s = a + b
-    return s, b - (s - a)
-
-
-def _split(a: _F64) -> _DD:
-    c = _SPLIT * a
-    hi = c - (c - a)
-    return hi, a - hi
-
-
-def _two_prod(a: _F64, b: _F64) -> _DD:
-    p = a * b
-    ah, al = _split(a)
-    bh, bl = _split(b)
-    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
-
-
-def _dd_add(a: _DD, b: _DD) -> _DD:
-    s, e = _two_sum(a[0], b[0])
-    t, f = _two_sum(a[1], b[1])
-    s, e = _quick_two_sum(s, e + t)
-    return _quick_two_sum(s, e + f)
-
-
-def _dd_neg(a: _DD) -> _DD:
-    return -a[0], -a[1]
-
-
-def _dd_mul(a: _DD, b: _DD) -> _DD:
-    p, e = _two_prod(a[0], b[0])
-    return _quick_two_sum(p, e + (a[0] * b[1] + a[1] * b[0]))
-
-
-def _dd_mul_d(a: _DD, b: _F64) -> _DD:
-    p, e = _two_prod(a[0], b)
-    return _quick_two_sum(p, e + a[1] * b)
-
-
-def _dd_div_d(a: _DD, b: float) -> _DD:
-    q1 = a[0] / b
-    p, e = _two_prod(q1, np.full_like(q1, b))
-    r = ((a[0] - p) - e) + a[1]
-    return _quick_two_sum(q1, r / b)
-
-
-def _dd_ldexp(a: _DD, e: _I64) -> _DD:
-    return np.ldexp(a[0], e), np.ldexp(a[1], e)
-
-
-def _dd_abs_to_float(re: _DD, im: _DD, scale: _DD | None = None) -> _F64:
-    """sqrt(scale^2 (re^2 + im^2)) rounded once to float64 (scale = 1 when None)."""
-    q = _dd_add(_dd_mul(re, re), _dd_mul(im, im))
-    if scale is not None:
-        q = _dd_mul(q, _dd_mul(scale, scale))
-    # one Newton step on the float64 square root gives it to double-double accuracy
-    s0 = np.sqrt(q[0])
-    safe = np.where(s0 > 0, s0, 1.0)
-    p, e = _two_prod(s0, s0)
-    corr = (((q[0] - p) - e) + q[1]) / (2.0 * safe)
-    return np.where(s0 > 0, s0 + corr, 0.0)
 
 
 def _ldexp_out(m: _F64, e: _I64) -> _F64:
@@ -155,19 +73,19 @@ def _ldexp_out(m: _F64, e: _I64) -> _F64:
 # --- the remainder |r_N(i x)| -------------------------------------------------------------------
 
 
-def _add_power_of_i(re: _DD, im: _DD, a: _DD, k: int) -> tuple[_DD, _DD]:
+def _add_power_of_i(re: dd.DD, im: dd.DD, a: dd.DD, k: int) -> tuple[dd.DD, dd.DD]:
     """(re, im) + i^k a."""
     r = k % 4
     if r == 0:
-        return _dd_add(re, a), im
+        return dd.add(re, a), im
     if r == 1:
-        return re, _dd_add(im, a)
+        return re, dd.add(im, a)
     if r == 2:
-        return _dd_add(re, _dd_neg(a)), im
-    return re, _dd_add(im, _dd_neg(a))
+        return dd.add(re, dd.neg(a)), im
+    return re, dd.add(im, dd.neg(a))
 
 
-def _tail_factor(x: _F64, n: int) -> tuple[_DD, _DD]:
+def _tail_factor(x: _F64, n: int) -> tuple[dd.DD, dd.DD]:
     r"""T = sum_{j>=0} (i x)^j n! / (n + j)!, so that r_n(i x) = (i x)^n / n! T.
 
     Used only where 0 <= x <= n: the ratio of consecutive terms, x/(n + j), is below 1
@@ -177,14 +95,14 @@ def _tail_factor(x: _F64, n: int) -> tuple[_DD, _DD]:
     """
     one = np.ones_like(x)
     zero = np.zeros_like(x)
-    b: _DD = (one, zero.copy())
-    re: _DD = (one.copy(), zero.copy())
-    im: _DD = (zero.copy(), zero.copy())
+    b: dd.DD = (one, zero.copy())
+    re: dd.DD = (one.copy(), zero.copy())
+    im: dd.DD = (zero.copy(), zero.copy())
     active = x > 0
     j = 0
     while active.any():
         j += 1
-        b = _dd_div_d(_dd_mul_d(b, x), float(n + j))
+        b = dd.div_d(dd.mul_d(b, x), float(n + j))
         b = (np.where(active, b[0], 0.0), np.where(active, b[1], 0.0))
         re, im = _add_power_of_i(re, im, b, j)
         # what is left after term j is below b_j rho / (1 - rho), rho = x / (n + j + 1) < 1
@@ -220,27 +138,27 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
     size = x.shape[0]
     mx, ex = np.frexp(x)
     ex = ex.astype(np.int64)
-    a: _DD = (np.ones(size), np.zeros(size))
+    a: dd.DD = (np.ones(size), np.zeros(size))
     big_e = np.zeros(size, dtype=np.int64)
     s_half = np.sin(0.5 * x)
     # |r_1(ix)| = 2 sin(x/2), which is x to rounding below 2^-26 (relative correction
     # x^2/24): taken as x there, since x/2 loses the last bit of a subnormal x.
     r1 = np.where(x < _R1_IS_X, x, 2.0 * np.abs(s_half))
-    two_s2 = _two_prod(2.0 * s_half, s_half)
-    acc_re: _DD = two_s2
-    acc_im: _DD = (-np.sin(x), np.zeros(size))
+    two_s2 = dd.two_prod(2.0 * s_half, s_half)
+    acc_re: dd.DD = two_s2
+    acc_im: dd.DD = (-np.sin(x), np.zeros(size))
 
     out = np.empty((size, nmax + 1)) if every else np.empty(size)
     if every:
         out[:, 0] = 1.0
         if nmax >= 1:
             out[:, 1] = r1
-    store: list[tuple[_DD, _I64]] = [(a, big_e.copy())]
+    store: list[tuple[dd.DD, _I64]] = [(a, big_e.copy())]
     head_last = np.zeros(size)
     for k in range(1, nmax + 1):
-        a = _dd_div_d(_dd_mul_d(a, mx), float(k))
+        a = dd.div_d(dd.mul_d(a, mx), float(k))
         d = np.frexp(a[0])[1].astype(np.int64)
-        a = _dd_ldexp(a, -d)
+        a = dd.ldexp(a, -d)
         shift = ex + d  # x^k/k! = a 2^big_e with a back in [1/2, 1)
         big_e = big_e + shift
         if every:
@@ -249,12 +167,12 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
             # acc holds S_k - e^{ix}; keep it only while the head is the branch in use
             # (k + 1 < x), otherwise drop it before it can grow out of range
             live = (k + 1) < x
-            acc_re = _dd_ldexp(acc_re, -shift)
-            acc_im = _dd_ldexp(acc_im, -shift)
+            acc_re = dd.ldexp(acc_re, -shift)
+            acc_im = dd.ldexp(acc_im, -shift)
             acc_re, acc_im = _add_power_of_i(acc_re, acc_im, a, k)
             acc_re = (np.where(live, acc_re[0], 0.0), np.where(live, acc_re[1], 0.0))
             acc_im = (np.where(live, acc_im[0], 0.0), np.where(live, acc_im[1], 0.0))
-            head = _ldexp_out(_dd_abs_to_float(acc_re, acc_im), big_e)
+            head = _ldexp_out(dd.abs_to_float(acc_re, acc_im), big_e)
             if every:
                 out[:, k + 1] = np.where(live, head, np.nan)
             elif k + 1 == nmax:
@@ -271,7 +189,7 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
             xt = x[tail_part]
             t_re, t_im = _tail_factor(xt, nmax)
             at = (a[0][tail_part], a[1][tail_part])
-            m = _dd_abs_to_float(t_re, t_im, at)
+            m = dd.abs_to_float(t_re, t_im, at)
             result[tail_part] = _ldexp_out(m, big_e[tail_part])
         return result
 
@@ -280,8 +198,8 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
         t_re, t_im = _tail_factor(np.minimum(x, nmax), nmax)
         a_n, e_n = store[nmax]
         # R = i^nmax a_nmax T, scaled by 2^-e_nmax
-        p_re, p_im = _dd_mul(t_re, a_n), _dd_mul(t_im, a_n)
-        zero: _DD = (np.zeros(size), np.zeros(size))
+        p_re, p_im = dd.mul(t_re, a_n), dd.mul(t_im, a_n)
+        zero: dd.DD = (np.zeros(size), np.zeros(size))
         r_re, r_im = _add_power_of_i(zero, zero, p_re, nmax)
         r_re, r_im = _add_power_of_i(r_re, r_im, p_im, nmax + 1)
         e_prev = e_n
@@ -289,14 +207,14 @@ def _remainder_moduli(x: _F64, nmax: int, every: bool) -> _F64:
             if m_ < nmax:
                 a_m, e_m = store[m_]
                 shift = e_prev - e_m
-                r_re = _dd_ldexp(r_re, shift)
-                r_im = _dd_ldexp(r_im, shift)
+                r_re = dd.ldexp(r_re, shift)
+                r_im = dd.ldexp(r_im, shift)
                 r_re, r_im = _add_power_of_i(r_re, r_im, a_m, m_)
                 e_prev = e_m
             use = m_ >= x
             r_re = (np.where(use, r_re[0], 0.0), np.where(use, r_re[1], 0.0))
             r_im = (np.where(use, r_im[0], 0.0), np.where(use, r_im[1], 0.0))
-            val = _ldexp_out(_dd_abs_to_float(r_re, r_im), e_prev)
+            val = _ldexp_out(dd.abs_to_float(r_re, r_im), e_prev)
             out[:, m_] = np.where(use, val, out[:, m_])
     return out
 
@@ -504,12 +422,12 @@ def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
     n_terms = _check_terms(terms)
     x = np.abs(x_in.astype(np.float64)).ravel()
     mx, ex = np.frexp(x)
-    a: _DD = (np.ones(x.shape), np.zeros(x.shape))
+    a: dd.DD = (np.ones(x.shape), np.zeros(x.shape))
     big_e = np.zeros(x.shape, dtype=np.int64)
     for k in range(1, n_terms + 1):
-        a = _dd_div_d(_dd_mul_d(a, mx), float(k))
+        a = dd.div_d(dd.mul_d(a, mx), float(k))
         d = np.frexp(a[0])[1].astype(np.int64)
-        a = _dd_ldexp(a, -d)
+        a = dd.ldexp(a, -d)
         big_e = big_e + ex + d
     values = _ldexp_out(a[0] + a[1], big_e).reshape(x_in.shape)
     return _as_result(values, x_in)
@@ -669,38 +587,13 @@ def _last_excess_near_end(x: float, end: int, tol_f: float, which: Norm) -> int 
     few tails, against a table of every M. None sends the angle to the table.
     """
     # x^k/k! for k <= end: the steps of _remainder_moduli (a double-double mantissa in
-    # [1/2, 1) and an exponent), in scalar float64 arithmetic, rounding alike
-    # (TwoProd written out, with the split of the constant factor mx done once)
+    # [1/2, 1) and an exponent) on Python floats, the same roundings.
     mx, ex = math.frexp(x)
-    c = _SPLIT * mx
-    mh = c - (c - mx)
-    ml = mx - mh
     hi, lo, big_e = 1.0, 0.0, 0
     first = max(math.ceil(x), end - _SCAN_WINDOW)
     kept: dict[int, tuple[float, float, int]] = {}
     for k in range(1, end + 1):
-        p = hi * mx
-        c = _SPLIT * hi
-        ah = c - (c - hi)
-        al = hi - ah
-        e = ((ah * mh - p) + ah * ml + al * mh) + al * ml
-        t = e + lo * mx
-        hi = p + t
-        lo = t - (hi - p)
-        q = hi / k
-        fk = float(k)
-        p = q * fk
-        c = _SPLIT * q
-        ah = c - (c - q)
-        al = q - ah
-        c = _SPLIT * fk
-        bh = c - (c - fk)
-        bl = fk - bh
-        e = ((ah * bh - p) + ah * bl + al * bh) + al * bl
-        r = ((hi - p) - e) + lo
-        t = r / k
-        hi = q + t
-        lo = t - (hi - q)
+        hi, lo = dd.div_d(dd.mul_d((hi, lo), mx), float(k))
         d = math.frexp(hi)[1]
         hi, lo = math.ldexp(hi, -d), math.ldexp(lo, -d)
         big_e += ex + d
@@ -710,7 +603,7 @@ def _last_excess_near_end(x: float, end: int, tol_f: float, which: Norm) -> int 
     for m in range(end, first - 1, -1):
         a_hi, a_lo, a_e = kept[m]
         t_re, t_im = _tail_factor(xa, m)
-        modulus = _dd_abs_to_float(t_re, t_im, (np.array([a_hi]), np.array([a_lo])))
+        modulus = dd.abs_to_float(t_re, t_im, (np.array([a_hi]), np.array([a_lo])))
         err = _apply_norm(_ldexp_out(modulus, np.array([a_e], dtype=np.int64)), m, which)
         if float(err[0]) > tol_f:
             return m

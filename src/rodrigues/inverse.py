@@ -26,6 +26,7 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from rodrigues import _double_double as dd
 from rodrigues._engine import numpy_defaults
 from rodrigues._numeric import power_of_two_scale
 from rodrigues._validation import as_real_array, as_tolerance, at_index
@@ -649,9 +650,6 @@ def _near_pi(
     return vectors
 
 
-# Dekker's splitting constant 2^27 + 1: x = hi + lo with hi and lo of 26 bits each, so that
-# products of halves are exact in float64.
-_SPLIT = 134217729.0
 # The entries (0,0), (1,1), (2,2), (0,1), (0,2), (1,2) of R^T R as sums over k of
 # R_ki R_kj: flat indices of R_ki (left) and R_kj (right), k-major; and the full matrix
 # from the six.
@@ -659,15 +657,6 @@ _GRAM_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 _GRAM_LEFT = np.array([3 * k + i for k in range(3) for i, _ in _GRAM_PAIRS])
 _GRAM_RIGHT = np.array([3 * k + j for k in range(3) for _, j in _GRAM_PAIRS])
 _GRAM_FULL = np.array([0, 3, 4, 3, 1, 5, 4, 5, 2])
-
-
-def _two_sum(
-    a: NDArray[np.float64], b: NDArray[np.float64]
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """(s, e) with s = fl(a + b) and s + e = a + b exactly (Knuth's TwoSum)."""
-    s = a + b
-    bb = s - a
-    return s, (a - (s - bb)) + (b - bb)
 
 
 def _nearest_skew_signs(r: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -731,9 +720,7 @@ def _gram_double_double(
     of m matrices, in double-double arithmetic rounded once: the (6, m) entries, and per
     matrix their largest size and a bound on their error."""
     # Each entry split once into halves of 26 bits, hi + lo.
-    hi = np.multiply(f, _SPLIT)
-    hi -= np.subtract(hi, f)
-    lo = f - hi
+    hi, lo = dd.split(f)
     a, b = f.take(_GRAM_LEFT, axis=0), f.take(_GRAM_RIGHT, axis=0)
     ah, bh = hi.take(_GRAM_LEFT, axis=0), hi.take(_GRAM_RIGHT, axis=0)
     al, bl = lo.take(_GRAM_LEFT, axis=0), lo.take(_GRAM_RIGHT, axis=0)
@@ -745,8 +732,8 @@ def _gram_double_double(
     err += np.multiply(ah, bl, out=a)
     err += np.multiply(al, bh, out=bh)
     err += np.multiply(al, bl, out=al)
-    s1, e1 = _two_sum(p[0:6], p[6:12])
-    s2, e2 = _two_sum(s1, p[12:18])
+    s1, e1 = dd.two_sum(p[0:6], p[6:12])
+    s2, e2 = dd.two_sum(s1, p[12:18])
     # s2 is within atol (at most 1/2) of 1 on the diagonal, where s2 - 1 is then exact.
     s2[0:3] -= 1.0
     gram = s2 + ((e1 + e2) + ((err[0:6] + err[6:12]) + err[12:18]))
