@@ -2,9 +2,9 @@
 
 A few dozen samples find only the typical error, not the worst: over 10^5 samples the largest
 error of exp is about three times the largest of 300. Every sample's error is estimated here
-against an evaluation in long double written independently of the library (the one
-``scripts/rodrigues_site/bench.py`` screens with), and the samples with the largest estimates are measured
-against the 60-digit mpmath reference; the bounds asserted are what the documentation
+against an evaluation in long double written independently of the library (the one the bench
+screens with, ``rodrigues_site.wide``), and the samples with the largest estimates are
+measured against the 60-digit mpmath reference; the bounds asserted are what the documentation
 claims, and the measurements also check that the screen agrees with mpmath on them.
 
 The screen needs an 80-bit long double. Where there is none (Windows, macOS on arm64) the same
@@ -25,6 +25,7 @@ import pytest
 from rodrigues import _guarantees as guarantees
 from rodrigues import exp, log
 from rodrigues.reference import exp_reference, log_reference
+from rodrigues_site import wide
 
 EPS = float(np.finfo(np.float64).eps)
 N = 20_000
@@ -85,7 +86,7 @@ def test_exp_worst_error(bench: ModuleType, regime: str) -> None:
     r = exp(w)
     scale = bench.exp_scale(w)
     estimate = (
-        np.abs(r.astype(np.longdouble) - bench.exp_wide(w)).max(axis=(-2, -1)).astype(float)
+        np.abs(r.astype(np.longdouble) - wide.exp_wide(w)).max(axis=(-2, -1)).astype(float)
         / scale
         / EPS
     )
@@ -105,9 +106,9 @@ def test_exp_worst_error(bench: ModuleType, regime: str) -> None:
 @needs_long_double
 @pytest.mark.parametrize("regime", ["moderate", "near-pi", "pi"])
 def test_log_worst_error(bench: ModuleType, regime: str) -> None:
-    rr = bench.exp_wide(samples(regime)).astype(np.float64)
+    rr = wide.exp_wide(samples(regime)).astype(np.float64)
     got = log(rr)
-    ref = bench.log_wide(rr)
+    ref = wide.log_wide(rr)
     norm = np.sqrt((ref * ref).sum(axis=-1)).astype(float)
     estimate = np.abs(got.astype(np.longdouble) - ref).max(axis=-1).astype(float) / norm / EPS
 
