@@ -96,7 +96,6 @@ def _default_atol(dtype: np.dtype[Any]) -> float:
     return tol
 
 
-@numpy_defaults
 def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]:
     r"""The rotation vector $\boldsymbol\omega$, $\|\boldsymbol\omega\| \le \pi$, with
     $e^{[\boldsymbol\omega]_\times} = R$.
@@ -230,7 +229,9 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     out = np.empty((n, 3), dtype=r.dtype)
     block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 10))))
     s = _log_scratch(block)
-    # Entries near the largest float overflow R^T R - I to inf: refused there, quietly.
+    # Entries near the largest float overflow R^T R - I to inf: refused there, quietly; and
+    # whatever the caller's error state, nothing in the blocks warns or raises (this scope
+    # stands for numpy_defaults, which would cost a second one).
     with np.errstate(all="ignore"):
         # Ufuncs that widen float64 operands buffer them, up to numpy's buffer size (8192)
         # elements each: smaller buffers keep those copies below a third of a large block's

@@ -45,6 +45,7 @@ VALID_CALLS: dict[str, Callable[[], Any]] = {
     "log identity": lambda: R.log(np.eye(3)),
     "log tiny": lambda: R.log(R.exp(TINY_W)),
     "log tiny batch": lambda: R.log(R.exp(np.tile(TINY_W, (300, 1)))),
+    "log tiny skew": lambda: R.log([[1.0, -1e-300, 0.0], [1e-300, 1.0, -SUB], [0.0, SUB, 1.0]]),
     "log half turn": lambda: R.log(np.diag([-1.0, -1.0, 1.0])),
     "log near half turn": lambda: R.log(Rotation.from_quat([1, 1e-15, 1e-15, 1e-35]).as_matrix()),
     "project tiny": lambda: R.project_to_rotation(1e-300 * np.eye(3)),
