@@ -140,6 +140,7 @@ hooks:
   - scripts/hooks/sitemap_root.py
   - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
+  - scripts/hooks/citations.py
 
 extra_css:
   - stylesheets/extra.css

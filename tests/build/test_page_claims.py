@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from rodrigues import closed_form, exp, hat, inverse, log
+from rodrigues import closed_form, exp, hat, inverse, log, vee
 from rodrigues.error import rounding_error_model, terms_needed
 from rodrigues.series import expm_series
 
@@ -336,3 +336,11 @@ def test_log_takes_the_axis_from_the_symmetric_part_beyond_two_thirds_of_pi(
     assert not calls
     log(exp(1.01 * 2 * math.pi / 3 * n))
     assert calls
+
+
+def test_the_axis_from_the_skew_part_near_a_half_turn_keeps_five_digits() -> None:
+    n, phi = np.array([2.0, -1.0, 2.0]) / 3, math.pi - 1e-12
+    R = exp(phi * n)
+    error = float(np.abs(vee(R - R.T) / (2 * math.sin(phi)) - n).max())
+    digits = {4: "four", 5: "five", 6: "six"}[round(-math.log10(error))]
+    says("exercises.md", f"the axis from the skew part keeps only about {digits} digits")
