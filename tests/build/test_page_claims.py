@@ -166,6 +166,11 @@ def test_the_hump_measured_against_the_model() -> None:
             "floating-point.md",
             f"${m}\\times10^{{{int(e)}}}$ at {shown} (model ${mm}\\times10^{{{int(me)}}}$)",
         )
+    at_40 = spectral_error(40.0, expm_series(hat(40.0 * AXIS), 200))[0]
+    says(
+        "floating-point.md",
+        f"${at_40:.1f}$ at $\\phi = 40$ (model ${float(rounding_error_model(40.0, 200)):.1f}$)",
+    )
 
 
 def test_the_three_remedies_at_30_radians() -> None:
@@ -344,3 +349,17 @@ def test_the_axis_from_the_skew_part_near_a_half_turn_keeps_five_digits() -> Non
     error = float(np.abs(vee(R - R.T) / (2 * math.sin(phi)) - n).max())
     digits = {4: "four", 5: "five", 6: "six"}[round(-math.log10(error))]
     says("exercises.md", f"the axis from the skew part keeps only about {digits} digits")
+
+
+@pytest.mark.parametrize(("phi", "n", "digits"), [(1.0, 10, 5), (10.0, 40, 3)])
+def test_the_ratio_of_the_error_to_the_bound(phi: float, n: int, digits: int) -> None:
+    with mpmath.workdps(40):
+        bound = mpmath.mpf(phi) ** n / mpmath.factorial(n)
+    ratio = float(remainder(phi, n) / bound)
+    first = 1 - phi**2 * n / (2 * (n + 1) ** 2 * (n + 2))
+    says(
+        "convergence.md",
+        f"ratio is ${ratio:.{digits}f}$ (the first correction alone gives ${first:.{digits}f}$)"
+        if digits == 5
+        else f"it is ${ratio:.{digits}f}$ (first correction ${first:.{digits}f}$)",
+    )
