@@ -15,6 +15,7 @@ with the build tests on Linux, where the pages are built.
 
 from __future__ import annotations
 
+import json
 import math
 import types
 from pathlib import Path
@@ -362,4 +363,25 @@ def test_the_ratio_of_the_error_to_the_bound(phi: float, n: int, digits: int) ->
         f"ratio is ${ratio:.{digits}f}$ (the first correction alone gives ${first:.{digits}f}$)"
         if digits == 5
         else f"it is ${ratio:.{digits}f}$ (first correction ${first:.{digits}f}$)",
+    )
+
+
+def test_the_peer_comparison_quotes_the_committed_benchmark() -> None:
+    rows = json.loads((DOCS / "data" / "bench.json").read_text(encoding="utf-8"))["accuracy"]
+
+    def worst(quantity: str, who: str, regimes: tuple[str, ...] | None = None) -> float:
+        return max(
+            r[who]
+            for r in rows
+            if r["quantity"] == quantity and (regimes is None or r["regime"] in regimes)
+        )
+
+    near_pi = ("pi - 1e-12..pi", "float nearest pi")
+    small = ("1e-12..1e-3",)
+    says(
+        "floating-point.md",
+        f"its exponential is off by up to ${worst('exp', 'scipy_eps', near_pi):.1f}\\varepsilon$"
+        f" near $\\pi$ (this library: ${worst('exp', 'ours_eps', ('0', '1e-300..1e-12', '1e-12..1e-3', '1e-3..3 (moderate)', *near_pi)):.1f}\\varepsilon$)",
+        f"its logarithm by up to ${worst('log', 'scipy_eps', small):.1f}\\varepsilon$ at small"
+        f" angles (this library: ${worst('log', 'ours_eps', small):.2f}\\varepsilon$)",
     )
