@@ -85,7 +85,7 @@ jobs:
           SCIPY: ${{ matrix.scipy }}
         run: |
           python -m pip install --upgrade "pip>=25.1"
-          python -m pip install --group test -e . "$NUMPY" "$SCIPY"
+          python -m pip install --group test -e . -e scripts "$NUMPY" "$SCIPY"
           python -m pip list
       - name: The library's tests and doctests
         run: >-

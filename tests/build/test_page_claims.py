@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from rodrigues import closed_form, exp, hat, inverse, log, vee
+from rodrigues import _double_double, closed_form, exp, hat, inverse, log, vee
 from rodrigues.error import rounding_error_model, terms_needed
 from rodrigues.series import expm_series
 
@@ -312,24 +312,37 @@ def test_a_half_turn_sign_in_doubt_is_taken_in_double_double(
 ) -> None:
     says(
         "inverse.md",
-        "$R^TR - I$ formed in [double-double arithmetic]",
+        "within $576\\max|E_{ij}|^2$ (plus its own rounding) of zero",
+        "with $R^TR - I$ in double-double",
         "is the sign computed again in exact rational arithmetic",
     )
     rng = np.random.default_rng(21)
     n = rng.standard_normal((64, 3))
     n /= np.linalg.norm(n, axis=1, keepdims=True)
-    R = exp(math.pi * n)  # half turns rounded: their skew parts are of the size of rounding
+    # Rounded half turns: their skew parts are of the size of rounding, far above the second
+    # order of their non-orthogonality, so the first-order product decides every sign.
+    rounded = exp(math.pi * n)
+    gram = _spy(monkeypatch, inverse, "_gram_double_double")
+    log(rounded)
+    assert not gram
+    # Symmetric half turns made a little non-orthogonal (R = Q (I + S)) and given a skew part
+    # far below |S|^2: the product n . vee(R - R^T) is in doubt, the double-double steps run,
+    # and the exact rational computation stays the fallback, not the rule.
+    q = 2 * n[:, :, None] * n[:, None, :] - np.eye(3)
+    s = rng.uniform(-1e-9, 1e-9, size=(64, 3, 3))
+    r = q @ (np.eye(3) + (s + s.transpose(0, 2, 1)) / 2) + np.cross(np.eye(3), 1e-30 * n[:, None])
     block = _spy(monkeypatch, inverse, "_nearest_skew_signs_block")
-    two_sum = _spy(monkeypatch, inverse, "_two_sum")
+    two_sum = _spy(monkeypatch, _double_double, "two_sum")
     exact = _spy(monkeypatch, inverse, "_nearest_skew_sign")
-    omega = log(R)
+    omega = log(r, atol=1e-6)
+    assert gram
     assert block
     assert two_sum
-    assert len(exact) < len(R)  # the exact computation is the fallback, not the rule
+    assert len(exact) < len(r)
     # Each sign agrees with the exact rational computation of the nearest rotation's skew part.
-    for r, w in zip(R, omega, strict=True):
+    for m, w in zip(r, omega, strict=True):
         unit = w / np.linalg.norm(w)
-        assert inverse._nearest_skew_sign(r, unit) == 1.0
+        assert inverse._nearest_skew_sign(m, unit) == 1.0
 
 
 def test_log_takes_the_axis_from_the_symmetric_part_beyond_two_thirds_of_pi(
