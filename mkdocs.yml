@@ -62,6 +62,7 @@ nav:
       - inverse.md
       - performance.md
   - exercises.md
+  - solutions.md
   - original-derivation.md
   - Appendix: appendix.md
   - notation.md

@@ -9,6 +9,7 @@ library's tests run where only the library is installed; browser tests take thei
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -106,3 +107,15 @@ def assert_build_fails(result: Build, *needles: str) -> None:
     assert matching, f"no warning names all of {needles!r}; the warnings were:\n" + "\n".join(
         lines
     )
+
+
+def words(text: str) -> list[str]:
+    """The words and numbers of a text, lower case, in order (for comparing texts that were
+    laid out differently: HTML, a search index, a PDF's text)."""
+    return re.findall(r"[a-z]{2,}|\d+", text.lower())
+
+
+def shingles(text: str, size: int = 6) -> set[tuple[str, ...]]:
+    """Every run of ``size`` consecutive words of ``text``."""
+    found = words(text)
+    return {tuple(found[i : i + size]) for i in range(len(found) - size + 1)}

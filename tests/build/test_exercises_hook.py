@@ -198,3 +198,128 @@ def test_exercise_on_unnumbered_page_outside_a_chapter_section_fails(tmp_path: P
     pages = dict(GOOD)
     pages["exercises.md"] = GOOD["exercises.md"].replace(' {data-chapter="beta.md"}', "")
     assert_build_fails(build(tmp_path, pages), "exercises.md", "ex-first-b", "unnumbered page")
+
+
+BOOK_PAGES = {
+    "index.md": """
+        ---
+        unnumbered: true
+        ---
+        # Home
+        """,
+    "alpha.md": GOOD["alpha.md"],
+    "exercises.md": r"""
+        ---
+        unnumbered: true
+        ---
+        # Exercises
+
+        ## On Alpha {data-chapter="alpha.md"}
+
+        ### Exercise (first of a) {#ex-first-a data-difficulty="2"}
+
+        Prove the first claim.
+
+        ??? tip "Hint"
+
+            Look at the first term.
+
+        ??? success "Solution"
+
+            The first term is zero, by the wandering heron argument.
+
+            ```text
+            ### Exercise (not a heading) {#ex-in-code data-difficulty="1"}
+            ```
+
+        ### Exercise (second of a) {#ex-second-a data-difficulty="1"}
+
+        Compute the second number.
+
+        ??? tip "Hint"
+
+            Start from \exref{ex-first-a}.
+
+        ??? success "Solution"
+
+            It is seven, as the patient otter counts.
+        """,
+    "solutions.md": r"""
+        ---
+        unnumbered: true
+        solutions_of: exercises.md
+        ---
+        # Solutions
+
+        Every solution.
+        """,
+}
+BOOK_CONFIG = CONFIG.replace(
+    "  - attr_list\n", "  - attr_list\n  - md_in_html\n  - pymdownx.details\n"
+)
+
+
+@pytest.fixture(scope="module")
+def with_book(tmp_path_factory: pytest.TempPathFactory) -> Build:
+    result = build_site(
+        tmp_path_factory.mktemp("book"), BOOK_CONFIG.format(hook=HOOK.as_posix()), BOOK_PAGES
+    )
+    assert result.returncode == 0, result.log
+    return result
+
+
+def test_solutions_leave_the_exercises_page_for_the_book(with_book: Build) -> None:
+    page = with_book.page("exercises.html")
+    assert "heron" not in page
+    assert "otter" not in page
+    assert page.count('<details class="tip">') == 2
+    for label in ("ex-first-a", "ex-second-a"):
+        link = re.search(
+            r'<p class="exercise-solution-link"><a href="([^"]+)"[^>]*>Solution</a>',
+            page[page.index(f'id="{label}"') :],
+        )
+        assert link is not None, label
+        assert link.group(1) == f"solutions.html#{label}", label
+    book = with_book.page("solutions.html")
+    assert "heron" in book
+    assert "otter" in book
+    # The code block of a solution is code: its heading-like line is no exercise.
+    assert "### Exercise (not a heading)" in book
+    for label, number, title in (
+        ("ex-first-a", "1.1", "first of a"),
+        ("ex-second-a", "1.2", "second of a"),
+    ):
+        heading = re.search(rf'<h3 [^>]*id="{label}"[^>]*>(.*?)</h3>', book, re.DOTALL)
+        assert heading is not None, label
+        assert "data-search-exclude" in heading.group(0)
+        assert heading.group(1).startswith(f"Solution to Exercise {number} ({title})")
+        back = f'<a class="exref" href="exercises.html#{label}" data-label="{label}">Exercise {number}</a>'
+        assert back in book, label
+    assert re.search(
+        r'<h2[^>]*data-search-exclude[^>]*><span class="chapter-number">1</span> On Alpha', book
+    )
+
+
+def test_exercise_without_hint_fails_with_a_book(tmp_path: Path) -> None:
+    pages = dict(BOOK_PAGES)
+    pages["exercises.md"] = re.sub(
+        r'\?\?\? tip "Hint"\s+Look at the first term\.\s+', "", BOOK_PAGES["exercises.md"]
+    )
+    assert pages["exercises.md"] != BOOK_PAGES["exercises.md"]
+    assert_build_fails(
+        build_site(tmp_path, BOOK_CONFIG.format(hook=HOOK.as_posix()), pages),
+        "exercises.md",
+        "ex-first-a",
+        "no hint block",
+    )
+
+
+def test_book_of_a_page_without_exercises_fails(tmp_path: Path) -> None:
+    pages = dict(BOOK_PAGES)
+    pages["solutions.md"] = BOOK_PAGES["solutions.md"].replace("exercises.md", "alpha.md")
+    assert_build_fails(
+        build_site(tmp_path, BOOK_CONFIG.format(hook=HOOK.as_posix()), pages),
+        "solutions.md",
+        "alpha.md",
+        "no page of the nav with exercises",
+    )

@@ -1,22 +1,28 @@
-"""The exercises as built: numbers, anchors, difficulty, folded solutions, stable numbers.
+"""The exercises as built: numbers, anchors, difficulty, hints, solutions, stable numbers.
 
 Every exercise heading has an ``ex-`` anchor, a number ``chapter.index`` whose chapter is the
 number of the chapter its section names and whose indices run 1, 2, ... in page order, a
-difficulty badge from 1 to 3, and a folded solution before the next exercise. Every
-``\\exref`` link shows the number of its target. The numbers published with this version are
-listed below: a change of any of them must be deliberate (update the list and say so in
-CHANGELOG.md), since instructors cite them.
+difficulty badge from 1 to 3, a folded hint and a link to its solution before the next
+exercise. The solutions are in a book of their own, ``solutions.html``: every solution of the
+source under its exercise's label, linked back to the exercise, and none of them in the search
+index. Every ``\\exref`` link shows the number of its target. The numbers published with this
+version are listed below: a change of any of them must be deliberate (update the list and say
+so in CHANGELOG.md), since instructors cite them.
 """
 
 from __future__ import annotations
 
+import json
 import re
 from pathlib import Path
 from typing import Any
 
+from helpers import shingles, words
+
 ROOT = Path(__file__).resolve().parents[2]
 SOURCE = ROOT / "docs" / "exercises.md"
 PAGE = "exercises.html"
+BOOK = "solutions.html"
 
 #: The numbers this version publishes, by label.
 PUBLISHED = {
@@ -106,20 +112,130 @@ def test_published_numbers_do_not_move(site: Any) -> None:
     )
 
 
-def test_every_solution_is_folded(site: Any) -> None:
-    article = site.page(PAGE).article
-    order = [e for e in article.iter() if e.tag in ("h2", "h3") or e.tag == "details"]
-    for i, e in enumerate(order):
-        if e.tag != "h3" or "exercise" not in e.classes():
-            continue
-        following = []
-        for nxt in order[i + 1 :]:
-            if nxt.tag in ("h2", "h3"):
-                break
-            following.append(nxt)
-        solutions = [d for d in following if "Solution" in d.find_all("summary")[0].text()]
-        assert len(solutions) == 1, f"{e.attrs['id']}: {len(solutions)} solutions"
-        assert "open" not in solutions[0].attrs, f"{e.attrs['id']}: the solution is open"
+def plain(element: Any) -> str:
+    """An element's text without its formulas and its links to equations and exercises,
+    which the Markdown source writes as TeX and labels."""
+    skip = {"katex", "equation", "eqref", "exref", "headerlink"}
+    return "".join(
+        c if isinstance(c, str) else "" if c.classes() & skip else plain(c)
+        for c in element.children
+    )
+
+
+def source_plain(markdown: str) -> str:
+    """The Markdown of a solution as :func:`plain` sees it built: no math, no references."""
+    text = re.sub(r"\$\$.*?\$\$|\$[^$]*\$", " ", markdown, flags=re.DOTALL)
+    text = re.sub(r"\\(?:eqref|exref)\{[^}]*\}", " ", text)
+    text = re.sub(r"\]\([^)]*\)", "]", text)  # a link's target is not shown
+    return re.sub(r"^[ \t]*```\w*$", " ", text, flags=re.MULTILINE)
+
+
+def source_solutions() -> dict[str, str]:
+    """Each exercise's solution block in the source (the lines indented under its first
+    line), by label: an exercise runs from its heading to the next heading."""
+    found = {}
+    parts = re.split(r"^(#{2,3} .*)$", SOURCE.read_text("utf-8"), flags=re.MULTILINE)
+    for heading, body in zip(parts[1::2], parts[2::2], strict=True):
+        label = re.search(r"\{#(ex-[a-z0-9-]+)", heading)
+        block = re.search(
+            r'^\?\?\? success "Solution"\n((?:[ \t]*\n|    .*\n)*)', body, re.MULTILINE
+        )
+        if heading.startswith("### Exercise") and label and block:
+            found[label[1]] = block[1]
+    return found
+
+
+def after_each_exercise(site: Any, name: str, heading_class: str) -> dict[str, list[Any]]:
+    """The elements between each exercise heading of a page and the next heading, by label."""
+    out: dict[str, list[Any]] = {}
+    current = None
+    for e in site.page(name).article.iter():
+        if e.tag in ("h1", "h2", "h3"):
+            current = e.attrs["id"] if heading_class in e.classes() else None
+            if current is not None:
+                out[current] = []
+        elif current is not None:
+            out[current].append(e)
+    return out
+
+
+def book_solutions(site: Any) -> dict[str, Any]:
+    """The text element of every solution of the book, by its exercise's label."""
+    found = {}
+    for label, elements in after_each_exercise(site, BOOK, "exercise-solution").items():
+        texts = [e for e in elements if "exercise-solution-text" in e.classes()]
+        assert len(texts) == 1, f"{BOOK}#{label}: {len(texts)} solution texts"
+        found[label] = texts[0]
+    return found
+
+
+def test_every_exercise_has_a_folded_hint_and_a_link_to_its_solution(site: Any) -> None:
+    after = after_each_exercise(site, PAGE, "exercise")
+    assert set(after) == set(PUBLISHED) | set(after), "an exercise lost its heading"
+    for label, elements in after.items():
+        details = [e for e in elements if e.tag == "details"]
+        summaries = [" ".join(d.find_all("summary")[0].text().split()) for d in details]
+        assert summaries == ["Hint"], f"{label}: folded blocks {summaries}, not one hint"
+        assert "open" not in details[0].attrs, f"{label}: the hint is open"
+        assert len(words(plain(details[0]))) > 4, f"{label}: the hint is empty"
+        links = [
+            a for e in elements if "exercise-solution-link" in e.classes() for a in e.find_all("a")
+        ]
+        assert [a.text() for a in links] == ["Solution"], label
+        assert site.resolve(PAGE, links[0].attrs["href"]) == (BOOK, label)
+
+
+def test_solutions_book_holds_every_solution(site: Any) -> None:
+    """Each solution of the source is in the book, under its exercise's number and title,
+    word for word, with a link back to its exercise."""
+    sources = source_solutions()
+    exercises = {
+        h.attrs["id"]: re.sub(r"\s*[●○].*$", "", " ".join(plain(h).split()))
+        for h in exercise_headings(site)
+    }
+    assert list(sources) == list(exercises), "every exercise needs one solution in the source"
+    book = book_solutions(site)
+    assert list(book) == list(exercises), f"{BOOK} has the solutions {list(book)}"
+    after = after_each_exercise(site, BOOK, "exercise-solution")
+    for heading in site.page(BOOK).article.find_all("h3"):
+        label = heading.attrs["id"]
+        text = " ".join(plain(heading).split())
+        assert text == f"Solution to {exercises[label]}", (label, text)
+        back = [a for e in after[label] for a in e.find_all("a", "exref")]
+        assert back, f"{BOOK}#{label}: no link back to the exercise"
+        assert site.resolve(BOOK, back[0].attrs["href"]) == (PAGE, label)
+        missing = shingles(source_plain(sources[label]), 5) - shingles(plain(book[label]), 5)
+        assert not missing, f"{BOOK}#{label} lacks the source's {sorted(missing)[:3]}"
+
+
+def distinctive(site: Any) -> dict[str, set[tuple[str, ...]]]:
+    """Each solution's runs of words (four of them words of prose) found on no other page."""
+    elsewhere: set[tuple[str, ...]] = set()
+    for name in site.names():
+        if name not in (BOOK, "print_page.html"):
+            elsewhere |= shingles(plain(site.page(name).article))
+    found = {
+        label: {
+            run
+            for run in shingles(plain(text)) - elsewhere
+            if sum(len(w) > 2 and w.isalpha() for w in run) >= 4
+        }
+        for label, text in book_solutions(site).items()
+    }
+    thin = [label for label, runs in found.items() if len(runs) < 3]
+    assert not thin, f"solutions too short to recognise elsewhere: {thin}"
+    return found
+
+
+def test_search_index_holds_no_solution(site: Any, site_dir: Path) -> None:
+    index = json.loads((site_dir / "search" / "search_index.json").read_text("utf-8"))
+    indexed: set[tuple[str, ...]] = set()
+    for doc in index["docs"]:
+        indexed |= shingles(re.sub(r"<[^>]+>", " ", doc["title"] + " " + doc["text"]))
+    leaks = {label: sorted(runs & indexed)[:2] for label, runs in distinctive(site).items()}
+    assert not {k: v for k, v in leaks.items() if v}, f"solutions in the search index: {leaks}"
+    # The book itself is found, by its opening.
+    assert any(doc["location"] == BOOK for doc in index["docs"])
 
 
 def test_exercise_references_show_the_target_number(site: Any) -> None:

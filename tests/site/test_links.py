@@ -8,8 +8,12 @@ reference must show the number of the equation it points at; equation numbers ru
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
+import yaml
+
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 PRINT_PAGE = "print_page.html"
 NOT_FOUND = "404.html"
 
@@ -143,8 +147,24 @@ def numbered_equations(root: Any) -> list[Any]:
     return [e for e in root.iter() if "equation" in e.classes() and "data-number" in e.attrs]
 
 
+def books() -> dict[str, str]:
+    """The solutions books (``solutions_of:`` in the front matter), to their pages, as HTML."""
+    found = {}
+    for path in DOCS.rglob("*.md"):
+        text = path.read_text(encoding="utf-8")
+        meta = yaml.safe_load(text[4 : text.index("\n---", 4)]) if text.startswith("---\n") else {}
+        if isinstance(meta, dict) and meta.get("solutions_of"):
+            name = path.relative_to(DOCS).with_suffix(".html").as_posix()
+            found[name] = str(meta["solutions_of"]).removesuffix(".md") + ".html"
+    return found
+
+
 def test_equation_numbers_run_in_order(site: Any) -> None:
+    """A solutions book shows the displays of its exercises page's solutions: the two pages
+    together number them ``chapter.1, chapter.2, ...``, each page in increasing order."""
     problems = []
+    book_of = books()
+    by_chapter: dict[str, list[str]] = {}
     for name in site.names():
         if name in (PRINT_PAGE, NOT_FOUND):
             continue
@@ -152,14 +172,15 @@ def test_equation_numbers_run_in_order(site: Any) -> None:
         equations = numbered_equations(html_page.article)
         if not equations:
             continue
-        chapter = chapter_of(html_page)
+        chapter = chapter_of(site.page(book_of[name]) if name in book_of else html_page)
         if chapter is None:
             problems.append(f"{name}: numbered equations on a page without a chapter number")
             continue
         numbers = [e.attrs["data-number"] for e in equations]
-        expected = [f"{chapter}.{i}" for i in range(1, len(numbers) + 1)]
-        if numbers != expected:
-            problems.append(f"{name} (chapter {chapter}): numbers {numbers}, expected {expected}")
+        by_chapter.setdefault(chapter, []).extend(numbers)
+        order = sorted(numbers, key=lambda n: [int(p) if p.isdigit() else p for p in n.split(".")])
+        if numbers != order or any(not n.startswith(f"{chapter}.") for n in numbers):
+            problems.append(f"{name} (chapter {chapter}): numbers {numbers} out of order")
         for e in equations:
             anchor = "eq-" + e.attrs.get("data-label", "").removeprefix("eq:").replace(":", "-")
             if e.attrs.get("id") != anchor:
@@ -167,6 +188,10 @@ def test_equation_numbers_run_in_order(site: Any) -> None:
                     f"{name}: equation ({e.attrs['data-number']}) has id {e.attrs.get('id')!r}, "
                     f"expected {anchor!r} from its label"
                 )
+    for chapter, numbers in by_chapter.items():
+        expected = [f"{chapter}.{i}" for i in range(1, len(numbers) + 1)]
+        if sorted(numbers, key=lambda n: int(n.split(".")[-1])) != expected:
+            problems.append(f"chapter {chapter}: numbers {numbers}, expected {expected}")
     assert not problems, "\n".join(problems)
 
 

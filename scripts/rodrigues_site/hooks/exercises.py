@@ -17,9 +17,21 @@ One job: the exercises. An exercise is a heading whose text starts with the word
   contents; a section heading with ``data-chapter`` gets the chapter's number;
   ``\exref{ex-NAME}`` in the prose becomes a link "Exercise 2.1", on whatever page it is.
 
+A nav page whose front matter says ``solutions_of: exercises.md`` is the solutions book of
+that page. Then each exercise there keeps its statement and its folded ``??? tip "Hint"``
+block, and its ``??? success "Solution"`` block leaves the page (``on_page_markdown``): in its
+place a link "Solution" goes to the solutions book, which gets every solution, under the
+heading "Solution to Exercise 2.1 (...)" with the exercise's label as its id, a link back to
+the exercise, and the solution's text; its headings are marked ``data-search-exclude``
+(Material's search leaves their sections out, so no search preview gives an answer away). A display labelled inside a
+solution is published on the solutions book (the math hook's link targets are moved there);
+its old anchor on the exercises page stays, at the exercise's link to the solution.
+
 Warnings (so that ``mkdocs build --strict`` fails): an exercise without an ``ex-`` label or
 without a difficulty 1, 2 or 3, a duplicate label, a ``data-chapter`` that names no numbered
-page, an exercise on an unnumbered page outside such a section, an ``\exref`` to no exercise.
+page, an exercise on an unnumbered page outside such a section, an ``\exref`` to no exercise;
+with a solutions book, an exercise without a hint or a solution, and a ``solutions_of`` that
+names no page with exercises.
 """
 
 from __future__ import annotations
@@ -37,8 +49,15 @@ from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
 from mkdocs.structure.toc import AnchorLink
 from mkdocs.utils import get_relative_url
+from mkdocs.utils.meta import get_data
 
-from rodrigues_site.hooks.site_rules import FENCE_RE, chapter_numbers, sub_outside_code
+from rodrigues_site.hooks import katex
+from rodrigues_site.hooks.site_rules import (
+    FENCE_RE,
+    chapter_numbers,
+    page_source,
+    sub_outside_code,
+)
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.exercises")
 
@@ -56,6 +75,12 @@ HEADING_HTML_RE = re.compile(
     re.DOTALL,
 )
 WORD_RE = re.compile(r"^(\s*)Exercise\b")
+# The folded blocks of an exercise (pymdownx.details), at the top level of the page.
+HINT_RE = re.compile(r'^\?\?\?\+?[ \t]+tip[ \t]+"Hint"[ \t]*$')
+SOLUTION_RE = re.compile(r'^\?\?\?\+?[ \t]+success[ \t]+"Solution"[ \t]*$')
+TOP_FENCE_RE = re.compile(r"^(`{3,}|~{3,})")
+#: The front matter key of a solutions book: the page whose solutions it holds.
+SOLUTIONS_OF = "solutions_of"
 
 
 @dataclass
@@ -65,6 +90,22 @@ class Exercise:
     difficulty: str
     page_url: str
     src_uri: str
+    #: The heading's text after the word ``Exercise``: `` (the commutator)``.
+    title: str = ""
+    #: The chapter section's heading line in the source (``## ... {data-chapter=...}``).
+    section: str = ""
+
+
+@dataclass
+class Block:
+    """An exercise's folded hint or solution in a page's Markdown: lines ``start:end``."""
+
+    label: str
+    kind: str  # "hint" or "solution"
+    start: int
+    end: int
+    #: The block's Markdown without its first line and its indentation.
+    body: str
 
 
 @dataclass
@@ -75,9 +116,59 @@ class State:
     sections: dict[tuple[str, str], str] = field(default_factory=dict)
     sections_by_title: dict[tuple[str, str], str] = field(default_factory=dict)
     chapters: dict[str, str | None] = field(default_factory=dict)
+    #: The solutions book of a page (``src_uri`` -> the book's page), and its reverse.
+    books: dict[str, Page] = field(default_factory=dict)
+    books_of: dict[str, str] = field(default_factory=dict)
+    #: Each exercise's solution (Markdown), by label, for the pages that have a book.
+    solutions: dict[str, str] = field(default_factory=dict)
+    #: The equation anchors that moved from a page to its book, by exercise label.
+    moved: dict[str, list[str]] = field(default_factory=dict)
 
 
 STATE = State()
+
+
+def folded_blocks(markdown: str) -> list[Block]:
+    """The hint and solution blocks of the exercises of ``markdown``, in page order.
+
+    A block is a ``??? tip "Hint"`` or ``??? success "Solution"`` line at the top level, below
+    an exercise heading and before the next heading, with the lines indented under it.
+    """
+    lines = markdown.splitlines()
+    out: list[Block] = []
+    label: str | None = None
+    fence: str | None = None
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        opened = TOP_FENCE_RE.match(line)
+        if fence is not None:
+            fence = None if line.startswith(fence) and not line[len(fence) :].strip() else fence
+            i += 1
+            continue
+        if opened:
+            fence = opened.group(1)
+            i += 1
+            continue
+        heading = HEADING_RE.match(line)
+        if heading:
+            anchor, _ = _attrs(heading.group(3))
+            label = anchor if WORD_RE.match(heading.group(2)) else None
+            i += 1
+            continue
+        kind = "hint" if HINT_RE.match(line) else "solution" if SOLUTION_RE.match(line) else None
+        if kind is None or label is None:
+            i += 1
+            continue
+        end = i + 1
+        while end < len(lines) and (not lines[end].strip() or lines[end].startswith("    ")):
+            end += 1
+        while end > i + 1 and not lines[end - 1].strip():
+            end -= 1  # the blank lines after the block belong to the page
+        body = "\n".join(ln[4:] for ln in lines[i + 1 : end]).strip("\n")
+        out.append(Block(label, kind, i, end, body))
+        i = end
+    return out
 
 
 def _attrs(text: str | None) -> tuple[str | None, dict[str, str]]:
@@ -107,11 +198,13 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
         page = pages[uri]
         source = Path(page.file.abs_src_path or "").read_text(encoding="utf-8")
         section_chapter: str | None = None
+        section_line = ""
         for match in HEADING_RE.finditer(FENCE_RE.sub("", source)):
             hashes, text, attr_text = match.groups()
             anchor, values = _attrs(attr_text)
             if len(hashes) == 2:
                 section_chapter = None
+                section_line = match.group(0) if "data-chapter" in values else ""
                 target = values.get("data-chapter")
                 if target is not None:
                     section_chapter = STATE.chapters.get(target)
@@ -160,9 +253,125 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
                 continue
             counts[chapter] = counts.get(chapter, 0) + 1
             STATE.exercises[anchor] = Exercise(
-                anchor, f"{chapter}.{counts[chapter]}", difficulty, page.url, uri
+                anchor,
+                f"{chapter}.{counts[chapter]}",
+                difficulty,
+                page.url,
+                uri,
+                title=WORD_RE.sub("", text, count=1),
+                section=section_line,
             )
+    _collect_books(pages)
     return nav
+
+
+def _collect_books(pages: dict[str, Page]) -> None:
+    """Find the solutions books, take each solution of their pages, move its equations."""
+    STATE.books.clear()
+    STATE.books_of.clear()
+    STATE.solutions.clear()
+    STATE.moved.clear()
+    for uri, page in pages.items():
+        source = page_source(page)
+        target = get_data(source)[1].get(SOLUTIONS_OF) if source is not None else None
+        if target is None:
+            continue
+        if not any(e.src_uri == target for e in STATE.exercises.values()):
+            log.warning("%s: %s: %s names no page of the nav with exercises", uri, SOLUTIONS_OF,
+                        target)  # fmt: skip
+            continue
+        STATE.books[target] = page
+        STATE.books_of[uri] = target
+    for target, book in STATE.books.items():
+        markdown, _ = get_data(page_source(pages[target]) or "")
+        blocks = folded_blocks(markdown)
+        found = {(b.label, b.kind) for b in blocks}
+        for exercise in (e for e in STATE.exercises.values() if e.src_uri == target):
+            for kind, line in (("hint", '??? tip "Hint"'), ("solution", '??? success "Solution"')):
+                if (exercise.label, kind) not in found:
+                    log.warning("%s: exercise %s has no %s block (%s)", target, exercise.label,
+                                kind, line)  # fmt: skip
+            _register_section(book.file.src_uri, exercise)
+        for block in blocks:
+            if block.kind != "solution" or block.label in STATE.solutions:
+                continue
+            STATE.solutions[block.label] = block.body
+            for display in katex.SOURCE_DISPLAY_RE.finditer(FENCE_RE.sub("", block.body)):
+                for label in katex.LABEL_RE.findall(display.group(1)):
+                    equation = katex.STATE.equations.get(label)
+                    # The math hook links every \eqref to the page the display is shown on.
+                    if equation is not None and equation.src_uri == target:
+                        equation.page_url = book.url
+                        STATE.moved.setdefault(block.label, []).append(katex.anchor(label))
+
+
+def _register_section(book_uri: str, exercise: Exercise) -> None:
+    """The book repeats the exercise's chapter section, numbered like the original."""
+    found = HEADING_RE.match(exercise.section)
+    if found is None:
+        return
+    anchor, _ = _attrs(found.group(3))
+    chapter = exercise.number.split(".")[0]
+    if anchor is not None:
+        STATE.sections[(book_uri, anchor)] = chapter
+    else:
+        STATE.sections_by_title[(book_uri, _squash(found.group(2)))] = chapter
+
+
+def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> str:
+    """Take the solutions out of a page that has a book; write the book's solutions."""
+    uri = page.file.src_uri
+    if uri in STATE.books:
+        return _link_solutions(markdown, page, STATE.books[uri])
+    if uri in STATE.books_of:
+        return markdown.rstrip("\n") + "\n\n" + _book(STATE.books_of[uri]) + "\n"
+    return markdown
+
+
+def _link_solutions(markdown: str, page: Page, book: Page) -> str:
+    lines = markdown.splitlines()
+    href = get_relative_url(book.url, page.url)
+    for block in reversed(folded_blocks(markdown)):
+        if block.kind != "solution":
+            continue
+        exercise = STATE.exercises.get(block.label)
+        number = exercise.number if exercise is not None else "??"
+        # Old links to an equation of the solution land here, one click from it.
+        anchors = "".join(f'<span id="{a}"></span>' for a in STATE.moved.get(block.label, []))
+        title = f"The solution of Exercise {number}, in the solutions book"
+        link = f'<a href="{href}#{block.label}" title="{title}">Solution</a>'
+        lines[block.start : block.end] = [f'<p class="exercise-solution-link">{anchors}{link}</p>']
+    return "\n".join(lines)
+
+
+def _book(target: str) -> str:
+    """The Markdown of every solution of ``target``'s exercises, under its chapter section."""
+    parts: list[str] = []
+    section = None
+    for exercise in (e for e in STATE.exercises.values() if e.src_uri == target):
+        if exercise.section != section and exercise.section:
+            parts.append(_excluded(exercise.section))
+        section = exercise.section
+        # Material's search leaves out the section of a heading marked so: no search preview
+        # shows a solution (marking the solution's element instead would not hold, see
+        # search_math.py).
+        parts.append(
+            f"### Solution to Exercise {exercise.number}{exercise.title} "
+            f"{{#{exercise.label} .exercise-solution data-search-exclude}}"
+        )
+        parts.append(f"Back to \\exref{{{exercise.label}}}, its statement and hint.")
+        parts.append(
+            '<div class="exercise-solution-text" markdown>\n\n'
+            f"{STATE.solutions.get(exercise.label, '')}\n\n</div>"
+        )
+    return "\n\n".join(parts)
+
+
+def _excluded(heading: str) -> str:
+    """A heading line of the source with ``data-search-exclude`` added to its attributes."""
+    if heading.rstrip().endswith("}"):
+        return heading.rstrip()[:-1].rstrip() + " data-search-exclude}"
+    return heading.rstrip() + " {data-search-exclude}"
 
 
 def badge(difficulty: str) -> str:
