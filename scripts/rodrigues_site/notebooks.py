@@ -8,7 +8,14 @@ with the paragraph that introduces the session before it. A paragraph that opens
 title (an exercise's statement) is kept before the code that belongs to it. Links, equation
 and figure references point at the site (``\eqref{eq:x}`` becomes a link "(8.2)"), math
 stays TeX for Jupyter to render, the site's own macros (``\cross``) are expanded. What the
-page folds (a solution) the notebook folds: its text in ``<details>``, its code cells hidden.
+page folds (a proof) the notebook folds: its text in ``<details>``, its code cells hidden.
+
+An exercise (a heading labelled ``{#ex-...}`` that :class:`Links` numbers) is one text cell:
+"Exercise 8.1 (title), difficulty 2", its statement, its hint folded, and links to it and to
+its solution on the site. When the site has a solutions book for it, the solution is left out,
+text and code: "Run all" computes no answer. An exercise with a computable answer then gets a
+self-check (:mod:`rodrigues_site.self_checks`): the student assigns ``answer`` and a cell says
+"right" or "not yet".
 
 The first code cell installs what the kernel lacks, then imports the library: the wheel that
 the site serves next to the notebooks (``rodrigues`` is not on PyPI) with its ``reference``
@@ -38,6 +45,7 @@ import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
 from rodrigues_site.paths import ROOT
+from rodrigues_site.self_checks import CHECK_SOURCE, CHECKS, TAG
 
 #: Where the site's TeX macros are defined, once for KaTeX.
 KATEX_SERVER = ROOT / "scripts" / "rodrigues_site" / "hooks" / "katex_server.js"
@@ -52,10 +60,19 @@ RAISES = "raises-exception"
 ZIP_DATE = (2026, 1, 1, 0, 0, 0)
 
 FENCE_OPEN_RE = re.compile(r"^(?P<indent>[ \t]*)(?P<fence>`{3,}|~{3,})[ \t]*(?P<lang>[\w-]*)")
-HEADING_RE = re.compile(r"^(?P<hashes>#{1,6})[ \t]+(?P<title>.*?)[ \t]*(?:\{[^}]*\})?[ \t]*$")
+HEADING_RE = re.compile(
+    r"^(?P<hashes>#{1,6})[ \t]+(?P<title>.*?)[ \t]*(?:\{(?P<attrs>[^}]*)\})?[ \t]*$"
+)
+HEADING_ID_RE = re.compile(r"(?:^|\s)#([A-Za-z][\w.:-]*)")
+EXERCISE_WORD_RE = re.compile(r"^Exercise\b")
+LIST_RE = re.compile(r"^([-*+]|\d+\.)[ \t]")
+#: The folded blocks of an exercise (``??? tip "Hint"``, ``??? success "Solution"``).
+HINT = "Hint"
+SOLUTION = "Solution"
 MACRO_RE = re.compile(r'^\s*"(?P<name>\\\\[A-Za-z]+)":\s*"(?P<body>(?:[^"\\]|\\.)*)",?\s*$')
 EQREF_RE = re.compile(r"\\eqref\{(?P<label>[^}]*)\}")
 FIGREF_RE = re.compile(r"\\figref\{(?P<id>[^}]*)\}")
+EXREF_RE = re.compile(r"\\exref\{(?P<label>[^}]*)\}")
 # [text][rodrigues.module.name]: a mkdocstrings cross-reference.
 AUTOREF_RE = re.compile(r"\[(?P<text>[^\]]+)\]\[(?P<id>[^\]]*)\]")
 # [text](target): an inline link (no nested brackets in the site's prose).
@@ -85,6 +102,10 @@ class Links:
     figures: Mapping[str, tuple[str, str]] = field(default_factory=dict)
     #: mkdocstrings identifier (``rodrigues.cross.hat``) -> page URL; the anchor is the id.
     api: Mapping[str, str] = field(default_factory=dict)
+    #: exercise label (``ex-x``) -> (number, difficulty, page URL); the anchor is the label.
+    exercises: Mapping[str, tuple[str, str, str]] = field(default_factory=dict)
+    #: exercise label -> the URL of the solutions book that holds its solution.
+    solutions: Mapping[str, str] = field(default_factory=dict)
 
     def url(self, page_url: str, anchor: str = "") -> str:
         base = self.site_url if self.site_url.endswith("/") else self.site_url + "/"
@@ -123,6 +144,7 @@ class Block:
     indent: int
     lines: list[str]
     level: int = 0
+    anchor: str = ""  # a heading's id, from its attribute list
 
     @property
     def text(self) -> str:
@@ -174,7 +196,9 @@ def blocks(markdown: str) -> list[Block]:
             continue
         heading = HEADING_RE.match(line)
         if heading and indent == 0:
-            out.append(Block("heading", 0, [heading["title"]], len(heading["hashes"])))
+            found = HEADING_ID_RE.search(heading["attrs"] or "")
+            anchor = found.group(1) if found else ""
+            out.append(Block("heading", 0, [heading["title"]], len(heading["hashes"]), anchor))
             i += 1
             continue
         j = i
@@ -304,6 +328,13 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
         number, page = found
         return f"[Figure {number}]({links.url(page, m['id'])})"
 
+    def exref(m: re.Match[str]) -> str:
+        found = links.exercises.get(m["label"])
+        if found is None:
+            return "the exercise"
+        number, _, page = found
+        return f"[Exercise {number}]({links.url(page, m['label'])})"
+
     def autoref(m: re.Match[str]) -> str:
         page = links.api.get(m["id"])
         return f"[{m['text']}]({links.url(page, m['id'])})" if page else m["text"]
@@ -325,6 +356,7 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
     text = FOOTNOTE_RE.sub("", text)
     text = EQREF_RE.sub(eqref, text)
     text = FIGREF_RE.sub(figref, text)
+    text = EXREF_RE.sub(exref, text)
     text = AUTOREF_RE.sub(autoref, text)
     text = LINK_RE.sub(link, text)
     return expand_macros(text, table)
@@ -426,20 +458,88 @@ def notebook(chapter: Chapter, links: Links, wheel: Wheel) -> nbformat.NotebookN
     lead: int | None = None  # the last paragraph seen, to introduce a session
     statement: int | None = None  # the last bold-led paragraph at the top level
 
-    def text(index: int) -> str:
+    left_out: set[int] = set()  # the blocks of solutions that a solutions book holds
+    checking = False  # whether the self-checks' helper cell is in the notebook yet
+
+    def text(index: int, *, unfolded: bool = False) -> str:
         shown.add(index)
         block = all_blocks[index]
         if block.kind == "math":
             out = display(block.text, links, table)
         else:
             out = prose(block.text, chapter, links, table)
+            after = all_blocks[index + 1] if index + 1 < len(all_blocks) else None
+            if (
+                out.rstrip().endswith(":")
+                and after is not None
+                and after.kind == "other"
+                and after.indent == block.indent
+                and LIST_RE.match(after.text)
+            ):
+                # A list that the paragraph announces (the difficulty levels) comes with it.
+                shown.add(index + 1)
+                out += "\n\n" + prose(after.text, chapter, links, table)
         title = fold[index]
-        if title is None:
+        if title is None or unfolded:
             return out
         return f"<details><summary>{title}</summary>\n\n{out}\n\n</details>"
 
+    def exercise_cells(index: int, label: str) -> list[nbformat.NotebookNode]:
+        nonlocal checking
+        number, difficulty, page = links.exercises[label]
+        rest = EXERCISE_WORD_RE.sub("", all_blocks[index].text, count=1)
+        title = prose(f"Exercise {number}{rest}, difficulty {difficulty}", chapter, links, table)
+        parts = [f"{'#' * all_blocks[index].level} {title}"]
+        hint: list[str] = []
+        book = links.solutions.get(label)
+        after = index + 1
+        while after < len(all_blocks) and all_blocks[after].kind != "heading":
+            block, where = all_blocks[after], fold[after]
+            if where is None and block.indent == 0 and block.kind in ("prose", "math"):
+                parts.append(text(after))
+            elif where == HINT and block.kind in ("prose", "math"):
+                hint.append(text(after, unfolded=True))
+            elif where == SOLUTION and book is not None:
+                left_out.add(after)
+            after += 1
+        if hint:
+            body = "\n\n".join(hint)
+            parts.append(f"<details><summary>{HINT}</summary>\n\n{body}\n\n</details>")
+        site = [f"[This exercise on the site]({links.url(page, label)})"]
+        if book is not None:
+            site.append(f"[its solution]({links.url(book, label)})")
+        parts.append(" · ".join(site))
+        out = [new_markdown_cell("\n\n".join(parts))]
+        check = next((c for c in CHECKS if c.label == label), None)
+        if check is None or book is None:
+            return out
+        tagged = {"tags": [TAG]}
+        if not checking:
+            checking = True
+            out.append(new_code_cell(CHECK_SOURCE, metadata=tagged))
+        ask = prose(check.ask, chapter, links, table)
+        out.append(
+            new_markdown_cell(
+                f"**Self-check.** Assign to `answer` {ask}, then run the cell. It prints "
+                f"“right” when your answer agrees with the library's value {check.tolerance()}, "
+                "and “not yet” otherwise; it never shows the value."
+            )
+        )
+        source = (
+            "answer = ...  # your answer\n"
+            f"check(answer, {check.expected}, rtol={check.rtol!r}, atol={check.atol!r})"
+        )
+        out.append(new_code_cell(source, metadata=tagged))
+        return out
+
     for index, block in enumerate(all_blocks):
-        if block.kind == "heading":
+        if index in left_out:
+            continue
+        if block.kind == "heading" and block.anchor in links.exercises:
+            lead, statement = None, None
+            next(anchors, "")
+            cells += exercise_cells(index, block.anchor)
+        elif block.kind == "heading":
             lead, statement = None, None
             parts = []
             if block.level == 1:

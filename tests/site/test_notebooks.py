@@ -1,6 +1,11 @@
 """The chapters' Jupyter notebooks: one per chapter with code, linked from it, zipped, and
 each one run in a kernel of this environment prints what its page prints.
 
+The exercises' notebook leaves the solutions out (the solutions book has them): it prints what
+the page prints outside them, holds none of their code, numbers each exercise with its
+difficulty, and its self-checks say "right" to answers worked out here without the library
+and "not yet" to wrong ones.
+
 The expected outputs come from the page itself, read the way ``test_examples.py`` reads it
 (Sybil finds the ``pycon`` blocks, doctest's own parser splits them into examples), not from
 the notebook generator: each code cell must be a run of the page's examples, in page order,
@@ -39,6 +44,10 @@ FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
 CELL_TIMEOUT = 60
 #: Kernels running at once.
 PARALLEL = 4
+#: The first line of an exercise's solution; the notebooks leave the solution out.
+SOLUTION_OPENER = '??? success "Solution"'
+#: The tag of the exercises notebook's self-check cells.
+SELF_CHECK = "self-check"
 
 
 def front_matter(text: str) -> dict[str, Any]:
@@ -85,7 +94,7 @@ CHAPTERS = chapters_with_code()
 
 def page_examples(chapter: str) -> list[doctest.Example]:
     """The page's doctest examples in order; ``folded`` set on those of a folded block (a
-    fence indented under a ``???`` line, as solutions are)."""
+    fence indented under a ``???`` line), ``solution`` on those of an exercise's solution."""
     path = DOCS / f"{chapter}.md"
     text = path.read_text(encoding="utf-8")
     document = Document(text, str(path))
@@ -101,6 +110,7 @@ def page_examples(chapter: str) -> list[doctest.Example]:
         )
         for example in parser.get_examples(region.parsed):
             example.folded = opener.lstrip().startswith("???")  # type: ignore[attr-defined]
+            example.solution = opener.strip() == SOLUTION_OPENER  # type: ignore[attr-defined]
             examples.append(example)
     return examples
 
@@ -337,7 +347,8 @@ def test_notebook_prints_what_the_page_prints(runs: dict[str, Run], chapter: str
 
     assert cell_output(setup) == (f"rodrigues {__version__}\n", None, "")
 
-    examples = page_examples(chapter)
+    cells = [c for c in cells if SELF_CHECK not in c.metadata.get("tags", [])]
+    examples = [e for e in page_examples(chapter) if not e.solution]  # type: ignore[attr-defined]
     checker = doctest.OutputChecker()
     failures = []
     position = 0
@@ -370,3 +381,165 @@ def test_notebook_prints_what_the_page_prints(runs: dict[str, Run], chapter: str
             failures.append(f"{where}: the page shows\n{last.want}the notebook\n{shown}")
     assert position == len(examples), f"{chapter}: examples missing from the notebook"
     assert not failures, "\n\n".join(failures)
+
+
+# ---------------------------------------------------------------------------------------
+# The exercises notebook
+
+EXERCISES = "exercises"
+#: For each exercise with a self-check, its answer worked out without the library, in the
+#: notebook's names (numpy, math, mpmath at 40 digits, scipy's expm, and the helpers below).
+ANSWERS = {
+    "ex-ode-coordinates": "np.array([np.cos(1.33) + 2 * np.sin(1.33), np.sin(1.33) - 2 * np.cos(1.33), 0.5])",
+    "ex-angle-rate": "np.array([np.cos(1.6), np.sin(1.6)])",
+    "ex-euler-steps": "np.linalg.norm(np.linalg.matrix_power(np.eye(3) + _K(0.3, -0.4, 1.2) / 100, 100) - _expm(_K(0.3, -0.4, 1.2)), 2)",
+    "ex-varying-axis": "-0.5",
+    "ex-hat-commutator": "np.cross([1.0, 2.0, -0.5], [0.3, -1.0, 2.0])",
+    "ex-partial-sums-orthogonality": "np.linalg.norm(_S(_K(0, 0, 2.0), 8).T @ _S(_K(0, 0, 2.0), 8) - np.eye(3), 2)",
+    "ex-euler-half-turn": "next(N for N in range(1, 60) if abs(sum((1j * math.pi) ** k / math.factorial(k) for k in range(N)) + 1) < 1e-10)",
+    "ex-cube-cayley-hamilton": "[1.0, 0.0, 1.0, 0.0]",
+    "ex-every-power": "(-1, 0)",
+    "ex-trace": "1 + 2 * np.cos(1.3)",
+    "ex-vector-form": "(lambda n, v: v * np.cos(1.3) + np.cross(n, v) * np.sin(1.3) + n * (n @ v) * (1 - np.cos(1.3)))(np.array([2.0, -1.0, 2.0]) / 3, np.array([0.5, 0.1, -0.7]))",
+    "ex-half-turn": "(lambda n: 2 * np.outer(n, n) - np.eye(3))(np.array([2.0, -1.0, 2.0]) / 3)",
+    "ex-chordal-distance": "2 * math.sqrt(2) * math.sin(0.25)",
+    "ex-first-two-errors": "math.hypot(1 - math.cos(2.5), 2.5 - math.sin(2.5))",
+    "ex-terms-from-bound": "next(N for N in range(1, 40) if 1 / math.factorial(N) <= 1e-12)",
+    "ex-linear-growth": "(_terms(40.0, 2.0**-52) - _terms(20.0, 2.0**-52)) / 20",
+    "ex-naive-series-limit": "max(p for p in range(1, 41) if 2.0**-52 * math.exp(p) / math.sqrt(2 * math.pi * p) <= 1e-8)",
+    "ex-coefficient-no-cancellation": "float((1 - mpmath.cos(mpmath.mpf(1e-5))) / mpmath.mpf(1e-5) ** 2)",
+    "ex-principal-log": "(lambda w: w * (1 - 2 * math.pi / np.linalg.norm(w)))(np.array([3.0, -4.0, 1.0]))",
+    "ex-axis-symmetric-part": "np.array([2.0, -1.0, 2.0]) / 3",
+}
+#: Wrong answers a student might give, beyond a plain wrong number.
+PLAUSIBLE = {
+    # The formula as written, which cancels.
+    "ex-coefficient-no-cancellation": "(1 - np.cos(1e-5)) / 1e-10",
+    # The axis from the skew part, good to four digits only.
+    "ex-axis-symmetric-part": "(lambda R: vee(R - R.T) / (2 * np.sin(np.pi - 1e-12)))(exp((np.pi - 1e-12) * np.array([2.0, -1.0, 2.0]) / 3))",
+}
+HELPERS = """\
+import math
+import mpmath
+from scipy.linalg import expm as _expm
+
+mpmath.mp.dps = 40
+
+
+def _K(x, y, z):
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _S(A, N):
+    return sum(np.linalg.matrix_power(A, k) / math.factorial(k) for k in range(N))
+
+
+def _terms(phi, tau):
+    # 1 + the last N whose remainder |e^(i phi) - sum_(k<N) (i phi)^k/k!| exceeds tau.
+    with mpmath.workdps(60):
+        z = mpmath.mpc(0, phi)
+        e = mpmath.exp(z)
+        partial, term, last = mpmath.mpc(0), mpmath.mpc(1), 0
+        for n in range(400):
+            if abs(e - partial) > tau:
+                last = n
+            partial += term
+            term *= z / (n + 1)
+        return last + 1"""
+
+
+def exercises_notebook(folder: Path) -> Any:
+    import nbformat
+
+    return nbformat.read(folder / f"{EXERCISES}.ipynb", as_version=4)
+
+
+def self_check_labels(nb: Any) -> list[tuple[int, str]]:
+    """(cell index, exercise label) of each self-check, the label read from the link of the
+    exercise's text cell before it."""
+    out, label = [], None
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type == "markdown":
+            found = re.search(
+                r"\[This exercise on the site\]\([^)#]*#(ex-[a-z0-9-]+)\)", cell.source
+            )
+            label = found.group(1) if found else label
+        elif "answer = ..." in cell.source and SELF_CHECK in cell.metadata.get("tags", []):
+            assert label is not None, cell.source
+            out.append((index, label))
+    return out
+
+
+def test_exercises_notebook_numbers_each_exercise_and_runs_no_solution(
+    site: Any, folder: Path
+) -> None:
+    nb = exercises_notebook(folder)
+    markdown = [c.source for c in nb.cells if c.cell_type == "markdown"]
+    for heading in site.page("exercises.html").article.find_all("h3"):
+        if "exercise" not in heading.classes():
+            continue
+        number, level = heading.attrs["data-number"], heading.attrs["data-difficulty"]
+        text = " ".join(heading.text().split())
+        title = re.match(rf"Exercise {re.escape(number)} (\(.*\)) [●○]", text)
+        assert title is not None, text
+        wanted = f"### Exercise {number} {title.group(1)}, difficulty {level}"
+        assert any(cell.startswith(wanted) for cell in markdown), wanted
+    # The difficulty legend comes with the sentence that announces it.
+    legend = next(c for c in markdown if "Each exercise carries one of three levels" in c)
+    assert all(f"**{n}, {name}**" in legend for n, name in
+               (("1", "routine"), ("2", "standard"), ("3", "challenging")))  # fmt: skip
+    solutions = [e for e in page_examples(EXERCISES) if e.solution]  # type: ignore[attr-defined]
+    assert len(solutions) >= 20
+    code = {ln for c in nb.cells if c.cell_type == "code" for ln in code_lines(c.source)}
+    ran = [ln for e in solutions for ln in code_lines(e.source) if ln in code and len(ln) > 12]
+    assert not ran, f"solution code in the notebook: {ran[:5]}"
+    assert not any("<summary>Solution</summary>" in c for c in markdown)
+
+
+def test_self_checks_say_right_and_not_yet(folder: Path, tmp_path: Path) -> None:
+    """Each self-check, run as built, with the answer worked out here, and with wrong ones."""
+    import nbformat
+    from nbformat.v4 import new_code_cell
+
+    nb = exercises_notebook(folder)
+    checks = self_check_labels(nb)
+    assert len(checks) >= 12, f"only {len(checks)} self-checks"
+    assert sorted(label for _, label in checks) == sorted(ANSWERS)
+    runs: list[tuple[str, str, str]] = []  # (label, the answer given, the output wanted)
+    cells = list(nb.cells)
+    for index, label in reversed(checks):
+        source = cells[index].source
+        tries = [(ANSWERS[label], "right\n")]
+        tries.append((f"np.asarray({ANSWERS[label]}, dtype=float) * 1.1 + 0.1", "not yet\n"))
+        if label in PLAUSIBLE:
+            tries.append((PLAUSIBLE[label], "not yet\n"))
+        extra = []
+        for answer, wanted in tries:
+            extra.append(new_code_cell(source.replace("answer = ...", f"answer = {answer}", 1)))
+            runs.append((label, answer, wanted))
+        cells[index + 1 : index + 1] = extra
+        runs.append((label, "...", "not yet: assign your answer to `answer` first\n"))
+    first = next(i for i, c in enumerate(cells) if SELF_CHECK in c.metadata.get("tags", []))
+    cells.insert(first, new_code_cell(HELPERS))
+    nb.cells = cells
+    path = tmp_path / "checks.ipynb"
+    nbformat.write(nb, path)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("JUPYTER_PLATFORM_DIRS", "1")
+        with concurrent.futures.ThreadPoolExecutor(1) as pool:
+            run = pool.submit(
+                lambda: asyncio.run(execute(path, tmp_path, asyncio.Semaphore(1)))
+            ).result()
+    outputs: dict[str, list[tuple[str, str]]] = {}
+    for cell in run.notebook.cells:
+        found = re.match(r"answer = (.*?)(?:  # your answer)?\ncheck\(", cell.source)
+        if cell.cell_type == "code" and found:
+            shown, error, _ = cell_output(cell)
+            assert error is None, (cell.source, error)
+            outputs.setdefault(found.group(1), []).append(shown)
+    problems = [
+        f"{label}: answer {answer[:60]} gave {outputs.get(answer)!r}, not {wanted!r}"
+        for label, answer, wanted in runs
+        if wanted not in outputs.get(answer, [])
+    ]
+    assert not problems, "\n".join(problems)

@@ -32,6 +32,7 @@ from mkdocs.structure.toc import AnchorLink
 from mkdocs.utils.meta import get_data
 
 from rodrigues_site import notebooks
+from rodrigues_site.hooks import exercises
 from rodrigues_site.hooks.site_rules import download_link, page_source
 from rodrigues_site.paths import ROOT
 
@@ -149,11 +150,16 @@ def on_post_build(config: Any) -> None:
         filename=built.name,
         url=notebooks.Links(config["site_url"] or "").url(f"{notebooks.SITE_DIR}/{built.name}"),
     )
+    # The exercises' numbers and solutions books, as the exercises hook gave them.
+    numbered = exercises.STATE.exercises
+    books = exercises.STATE.books
     links = notebooks.Links(
         site_url=config["site_url"] or "",
         equations=STATE.equations,
         figures=STATE.figures,
         api=STATE.api,
+        exercises={k: (e.number, e.difficulty, e.page_url) for k, e in numbered.items()},
+        solutions={k: books[e.src_uri].url for k, e in numbered.items() if e.src_uri in books},
     )
     members = {built.name: wheel_bytes}
     for chapter in STATE.chapters:
