@@ -54,6 +54,32 @@ window.rodriguesPrint = (() => {
     return entries;
   }
 
+  // A problem sheet: the exercises page with one chapter's section kept, the page's opening
+  // (how the exercises work, the imports) before it, and its title made the sheet's.
+  function keepSection(article, id, heading) {
+    let keep = true;
+    for (const node of [...article.children]) {
+      if (node.tagName === "H2") keep = node.id === id;
+      if (!keep) node.remove();
+    }
+    const h1 = article.querySelector("h1[id]");
+    for (const child of [...h1.childNodes]) {
+      if (!(child.classList && child.classList.contains("headerlink"))) child.remove();
+    }
+    h1.prepend(heading);
+    // The exercises are the sheet's contents.
+    return [
+      { id: h1.id, title: heading, number: "", depth: 0, kind: "page" },
+      ...[...article.querySelectorAll("h3.exercise[id]")].map((h3) => ({
+        id: h3.id,
+        title: title(h3).replace(/\s*[●○]+.*$/, ""),
+        number: "",
+        depth: 1,
+        kind: "section",
+      })),
+    ];
+  }
+
   function contents(entries, heading) {
     const nav = document.createElement("nav");
     nav.className = "print-contents";
@@ -125,8 +151,9 @@ window.rodriguesPrint = (() => {
     };
   }
 
-  // options: kind ("book" or "chapter"), cover (HTML), contentsTitle, siteRoot (the
-  // site folder's file: URL), address (the site's address), documentTitle, footer (text).
+  // options: kind ("book", "chapter" or "sheet"), cover (HTML), contentsTitle, siteRoot (the
+  // site folder's file: URL), address (the site's address), documentTitle, footer (text);
+  // for a sheet, section (the id of the chapter's section) and sheetTitle.
   function prepare(options) {
     document.title = options.documentTitle;
     for (const details of document.querySelectorAll("details:not([open])")) {
@@ -144,7 +171,10 @@ window.rodriguesPrint = (() => {
       toc.replaceWith(cover, contents(entries, options.contentsTitle));
     } else {
       anchor = document.querySelector("article.md-content__inner");
-      entries = chapterEntries(anchor);
+      entries =
+        options.kind === "sheet"
+          ? keepSection(anchor, options.section, options.sheetTitle)
+          : chapterEntries(anchor);
       const block = document.createElement("div");
       block.className = "print-cover-page";
       block.append(cover, contents(entries.slice(1), options.contentsTitle));

@@ -64,6 +64,13 @@ CITATION_FILE = ROOT / "CITATION.cff"
 CHROMIUM_FLAGS = (*HEADLESS_FLAGS, "--no-default-browser-check", "--hide-scrollbars")
 #: A chapter page: its H1 starts with the chapter number that the math hook gives it.
 CHAPTER_RE = re.compile(r'<h1\b[^>]*>\s*<span class="chapter-number">([^<]+)</span>')
+#: A chapter's section of the exercises page (the exercises hook numbers it).
+SECTION_RE = re.compile(
+    r'<h2\s[^>]*?\bid="(?P<id>[^"]+)" data-chapter-number="(?P<chapter>[^"]+)" '
+    r'data-chapter-page="(?P<page>[^"]+)">'
+    r'<span class="chapter-number">[^<]*</span>(?P<title>.*?)</h2>',
+    re.DOTALL,
+)
 #: Prints until every heading stays on the page the contents give it (two suffice: the
 #: contents' page column has a fixed width); a third is allowed for safety.
 MAX_PRINTS = 3
@@ -143,6 +150,53 @@ def citation() -> dict[str, Any]:
     return data
 
 
+@dataclass(frozen=True)
+class Sheet:
+    """A chapter's problem sheet: a section of the exercises page, printed on its own."""
+
+    page: str  # exercises.html
+    section: str  # the section's id: convergence
+    chapter: str  # its chapter number: 8
+    title: str  # Problem sheet 8: Convergence
+    #: The sheet's PDF, beside the chapter's page and handout: convergence-exercises.pdf.
+    pdf: str
+
+
+def sheets(site: Path) -> list[Sheet]:
+    """The problem sheets of a built site: each chapter section of a page of exercises whose
+    solutions are in a solutions book (so that the sheet holds none)."""
+    found = []
+    for path in sorted(site.rglob("*.html")):
+        if path.name in (PRINT_PAGE, "404.html"):
+            continue
+        text = path.read_text(encoding="utf-8")
+        if 'class="exercise-solution-link"' not in text:
+            continue
+        for section in SECTION_RE.finditer(text):
+            title = html.unescape(re.sub(r"<[^>]+>", "", section["title"])).replace("¶", "")
+            page = path.relative_to(site)
+            chapter_page = (page.parent / section["page"]).with_suffix("")
+            found.append(
+                Sheet(
+                    page.as_posix(),
+                    section["id"],
+                    section["chapter"],
+                    f"Problem sheet {section['chapter']}: {' '.join(title.split())}",
+                    f"{chapter_page.as_posix()}-exercises.pdf",
+                )
+            )
+    return found
+
+
+def solutions_books(site: Path) -> list[str]:
+    """The pages of a built site that hold the exercises' solutions."""
+    return sorted(
+        path.relative_to(site).as_posix()
+        for path in site.rglob("*.html")
+        if path.name != PRINT_PAGE and 'class="exercise-solution"' in path.read_text("utf-8")
+    )
+
+
 def chapters(site: Path) -> list[tuple[str, str]]:
     """(chapter number, page path) of every numbered chapter of a built site, in order."""
     found = []
@@ -189,8 +243,10 @@ class Context:
         """How to cite the book or one chapter of it, as the cite page writes it."""
         work = f"<em>{html.escape(self.cff['title'])}</em>, version {html.escape(self.version)}"
         part = ""
-        if chapter is not None:
+        if chapter is not None and chapter.number:
             part = f"“{html.escape(chapter.title)}”, chapter {html.escape(chapter.number)} of "
+        elif chapter is not None:
+            part = f"“{html.escape(chapter.title)}”, from "
         link = f'<a href="{html.escape(address)}">{html.escape(address)}</a>'
         return f"{html.escape(self.authors())}, {part}{work}, {self.date.year}. {link}"
 
@@ -206,7 +262,8 @@ def cover_html(context: Context, chapter: Entry | None, address: str) -> str:
     details = "".join(f"<dt>{k}</dt><dd>{v}</dd>" for k, v in rows)
     if chapter is not None:
         # A handout's title is the chapter's own heading, just above this.
-        subtitle = f"A chapter of <em>{html.escape(context.site_name)}</em>"
+        part = "A chapter of" if chapter.number else "From"
+        subtitle = f"{part} <em>{html.escape(context.site_name)}</em>"
         return f'<p class="print-cover__subtitle">{subtitle}</p><dl>{details}</dl>'
     # The book's title is a paragraph styled as one: the document's headings are its
     # chapters, and the contents and bookmarks list those.
@@ -359,8 +416,9 @@ class Printer:
             )
         return self.context
 
-    def print(self, name: str, output: Path) -> Printed:
-        """Print the book (``print_page.html``) or one chapter page to ``output``."""
+    def print(self, name: str, output: Path, sheet: Sheet | None = None) -> Printed:
+        """Print the book (``print_page.html``), one page, or one problem sheet of the
+        exercises page ``name`` to ``output``."""
         start = time.perf_counter()
         book = name == PRINT_PAGE
         tab = self._open(name)
@@ -368,6 +426,9 @@ class Printer:
             described = tab.evaluate("() => window.rodriguesPrint.describe()")
             context = self._context(described, name)
             address = context.address + ("" if book else name)
+            if sheet is not None:
+                address += f"#{sheet.section}"
+                described["chapterTitle"], described["chapterNumber"] = sheet.title, ""
             chapter = (
                 None
                 if book
@@ -380,12 +441,19 @@ class Printer:
             options = {
                 "kind": "book" if book else "chapter",
                 "cover": cover_html(context, chapter, address),
-                "contentsTitle": "Contents" if book else "In this chapter",
+                "contentsTitle": "In this chapter" if chapter and chapter.number else "Contents",
                 "siteRoot": self.site.as_uri() + "/",
                 "address": context.address,
                 "documentTitle": title,
                 "footer": footer,
             }
+            if sheet is not None:
+                options |= {
+                    "kind": "sheet",
+                    "contentsTitle": "On this sheet",
+                    "section": sheet.section,
+                    "sheetTitle": sheet.title,
+                }
             entries = [
                 Entry(**e)
                 for e in tab.evaluate("(o) => window.rodriguesPrint.prepare(o)", options)
@@ -395,6 +463,11 @@ class Printer:
             tab.close()
         if chapter is None:
             subject = f"{context.description} Version {context.version}."
+        elif sheet is not None or not chapter.number:
+            subject = (
+                f"{chapter.title}, from {context.site_name}, version {context.version}: "
+                f"printed from {address}."
+            )
         else:
             subject = (
                 f"Chapter {chapter.number} of {context.site_name}, version {context.version}: "
@@ -464,6 +537,11 @@ def print_all(
         done = [printer.print(PRINT_PAGE, output)]
         if with_handouts:
             for _, name in chapters(site):
+                done.append(printer.print(name, handouts / Path(name).with_suffix(".pdf")))
+            # Each chapter's problem sheet, and the solutions on their own.
+            for sheet in sheets(site):
+                done.append(printer.print(sheet.page, handouts / sheet.pdf, sheet))
+            for name in solutions_books(site):
                 done.append(printer.print(name, handouts / Path(name).with_suffix(".pdf")))
     finally:
         printer.close()

@@ -17,12 +17,12 @@ import re
 from pathlib import Path
 from typing import Any
 
+from exercise_texts import BOOK, after_each_exercise, book_solutions, distinctive, plain
 from helpers import shingles, words
 
 ROOT = Path(__file__).resolve().parents[2]
 SOURCE = ROOT / "docs" / "exercises.md"
 PAGE = "exercises.html"
-BOOK = "solutions.html"
 
 #: The numbers this version publishes, by label.
 PUBLISHED = {
@@ -112,16 +112,6 @@ def test_published_numbers_do_not_move(site: Any) -> None:
     )
 
 
-def plain(element: Any) -> str:
-    """An element's text without its formulas and its links to equations and exercises,
-    which the Markdown source writes as TeX and labels."""
-    skip = {"katex", "equation", "eqref", "exref", "headerlink"}
-    return "".join(
-        c if isinstance(c, str) else "" if c.classes() & skip else plain(c)
-        for c in element.children
-    )
-
-
 def source_plain(markdown: str) -> str:
     """The Markdown of a solution as :func:`plain` sees it built: no math, no references."""
     text = re.sub(r"\$\$.*?\$\$|\$[^$]*\$", " ", markdown, flags=re.DOTALL)
@@ -142,30 +132,6 @@ def source_solutions() -> dict[str, str]:
         )
         if heading.startswith("### Exercise") and label and block:
             found[label[1]] = block[1]
-    return found
-
-
-def after_each_exercise(site: Any, name: str, heading_class: str) -> dict[str, list[Any]]:
-    """The elements between each exercise heading of a page and the next heading, by label."""
-    out: dict[str, list[Any]] = {}
-    current = None
-    for e in site.page(name).article.iter():
-        if e.tag in ("h1", "h2", "h3"):
-            current = e.attrs["id"] if heading_class in e.classes() else None
-            if current is not None:
-                out[current] = []
-        elif current is not None:
-            out[current].append(e)
-    return out
-
-
-def book_solutions(site: Any) -> dict[str, Any]:
-    """The text element of every solution of the book, by its exercise's label."""
-    found = {}
-    for label, elements in after_each_exercise(site, BOOK, "exercise-solution").items():
-        texts = [e for e in elements if "exercise-solution-text" in e.classes()]
-        assert len(texts) == 1, f"{BOOK}#{label}: {len(texts)} solution texts"
-        found[label] = texts[0]
     return found
 
 
@@ -206,25 +172,6 @@ def test_solutions_book_holds_every_solution(site: Any) -> None:
         assert site.resolve(BOOK, back[0].attrs["href"]) == (PAGE, label)
         missing = shingles(source_plain(sources[label]), 5) - shingles(plain(book[label]), 5)
         assert not missing, f"{BOOK}#{label} lacks the source's {sorted(missing)[:3]}"
-
-
-def distinctive(site: Any) -> dict[str, set[tuple[str, ...]]]:
-    """Each solution's runs of words (four of them words of prose) found on no other page."""
-    elsewhere: set[tuple[str, ...]] = set()
-    for name in site.names():
-        if name not in (BOOK, "print_page.html"):
-            elsewhere |= shingles(plain(site.page(name).article))
-    found = {
-        label: {
-            run
-            for run in shingles(plain(text)) - elsewhere
-            if sum(len(w) > 2 and w.isalpha() for w in run) >= 4
-        }
-        for label, text in book_solutions(site).items()
-    }
-    thin = [label for label, runs in found.items() if len(runs) < 3]
-    assert not thin, f"solutions too short to recognise elsewhere: {thin}"
-    return found
 
 
 def test_search_index_holds_no_solution(site: Any, site_dir: Path) -> None:

@@ -4,8 +4,9 @@ The print page must hold every page of the nav in nav order, each with its math 
 its equations numbered as on the page itself, its figures, and equation references that
 resolve inside the print page (print-site rewrites links ``page.html#id`` to ``#page-id``).
 The PDFs are printed by ``scripts/rodrigues_site/print_pdf.py`` (what ``make pdf`` runs), once per module:
-the book (title page, contents with page numbers, bookmarks, metadata, tags) and one handout
-per chapter (its equation numbers beside their formulas, its address on every page).
+the book (title page, contents with page numbers, bookmarks, metadata, tags), one handout
+per chapter (its equation numbers beside their formulas, its address on every page), each
+chapter's problem sheet (its exercises and hints, no solution) and the solutions book.
 """
 
 from __future__ import annotations
@@ -21,6 +22,9 @@ from typing import Any
 
 import pytest
 import yaml
+
+from exercise_texts import BOOK, PAGE, distinctive
+from helpers import shingles
 
 ROOT = Path(__file__).resolve().parents[2]
 PRINT_PAGE = "print_page.html"
@@ -484,3 +488,45 @@ def test_handouts(handouts: dict[str, Pdf], chapters: list[Chapter]) -> None:
             if line is None or page is None or int(line[1]) != page + 1:
                 problems.append(f"{where}: {title!r} on page {page}, contents say {line}")
     assert not problems, "handouts:\n" + "\n".join(problems)
+
+
+def test_problem_sheets_hold_no_solution_and_the_book_every_one(printed: Any, site: Any) -> None:
+    """A sheet per chapter with exercises: its exercises by number, each with a hint, and no
+    solution's text (recognised by its distinctive runs of words); nor has the handout of the
+    whole exercises page. The solutions book's PDF holds every solution."""
+    runs = distinctive(site)
+    numbers = {
+        h.attrs["id"]: h.attrs["data-number"]
+        for h in site.page(PAGE).article.find_all("h3")
+        if "exercise" in h.classes()
+    }
+    pdfs = {item.path.name: read_pdf(item.path) for item in printed}
+    sheets = {name: pdf for name, pdf in pdfs.items() if name.endswith("-exercises.pdf")}
+    chapters = {number.split(".")[0] for number in numbers.values()}
+    assert len(sheets) == len(chapters), sorted(sheets)
+    problems = []
+    for name, pdf in [
+        *sheets.items(),
+        (Path(PAGE).with_suffix(".pdf").name, pdfs.get(Path(PAGE).with_suffix(".pdf").name)),
+    ]:
+        assert pdf is not None, name
+        leaked = [label for label, found in runs.items() if found & shingles("".join(pdf.pages))]
+        if leaked:
+            problems.append(f"{name}: the solutions of {leaked}")
+    for name, pdf in sheets.items():
+        text = flat("".join(pdf.pages))
+        title = re.match(r"Problem sheet (\S+): ", pdf.outline[0][0] if pdf.outline else "")
+        if title is None:
+            problems.append(f"{name}: outline {pdf.outline!r}")
+            continue
+        own = [n for n in numbers.values() if n.split(".")[0] == title[1]]
+        missing = [n for n in own if f"Exercise {n} (" not in text]
+        others = [n for n in numbers.values() if n not in own and f"Exercise {n} (" in text]
+        if not own or missing or others or text.count("Hint") < len(own):
+            problems.append(f"{name}: exercises {own}, missing {missing}, others {others}")
+    book = pdfs.get(Path(BOOK).with_suffix(".pdf").name)
+    assert book is not None, sorted(pdfs)
+    unseen = [label for label, found in runs.items() if not found & shingles("".join(book.pages))]
+    if unseen:
+        problems.append(f"{book.path.name} lacks the solutions of {unseen}")
+    assert not problems, "\n".join(problems)

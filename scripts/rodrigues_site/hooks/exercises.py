@@ -116,6 +116,8 @@ class State:
     sections: dict[tuple[str, str], str] = field(default_factory=dict)
     sections_by_title: dict[tuple[str, str], str] = field(default_factory=dict)
     chapters: dict[str, str | None] = field(default_factory=dict)
+    #: The URL of each chapter's page, by chapter number.
+    chapter_urls: dict[str, str] = field(default_factory=dict)
     #: The solutions book of a page (``src_uri`` -> the book's page), and its reverse.
     books: dict[str, Page] = field(default_factory=dict)
     books_of: dict[str, str] = field(default_factory=dict)
@@ -193,6 +195,7 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     STATE.sections_by_title.clear()
     STATE.chapters = chapter_numbers(nav)
     pages = {page.file.src_uri: page for page in nav.pages}
+    STATE.chapter_urls = {n: pages[u].url for u, n in STATE.chapters.items() if n is not None}
     counts: dict[str, int] = {}
     for uri, own_chapter in STATE.chapters.items():
         page = pages[uri]
@@ -277,8 +280,9 @@ def _collect_books(pages: dict[str, Page]) -> None:
         if target is None:
             continue
         if not any(e.src_uri == target for e in STATE.exercises.values()):
-            log.warning("%s: %s: %s names no page of the nav with exercises", uri, SOLUTIONS_OF,
-                        target)  # fmt: skip
+            log.warning(
+                "%s: %s: %s names no page of the nav with exercises", uri, SOLUTIONS_OF, target
+            )
             continue
         STATE.books[target] = page
         STATE.books_of[uri] = target
@@ -289,8 +293,9 @@ def _collect_books(pages: dict[str, Page]) -> None:
         for exercise in (e for e in STATE.exercises.values() if e.src_uri == target):
             for kind, line in (("hint", '??? tip "Hint"'), ("solution", '??? success "Solution"')):
                 if (exercise.label, kind) not in found:
-                    log.warning("%s: exercise %s has no %s block (%s)", target, exercise.label,
-                                kind, line)  # fmt: skip
+                    log.warning(
+                        "%s: exercise %s has no %s block (%s)", target, exercise.label, kind, line
+                    )
             _register_section(book.file.src_uri, exercise)
         for block in blocks:
             if block.kind != "solution" or block.label in STATE.solutions:
@@ -426,8 +431,12 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
                 r'\sdata-chapter="[^"]*"', "", match.group("attrs") + match.group("rest")
             )
             titles[anchor] = f"{chapter} {_plain(body)}"
+            # The chapter's page, for the print of the section as its problem sheet.
+            own = STATE.chapter_urls.get(chapter)
+            url = get_relative_url(own, page.url) if own is not None else ""
             return (
-                f'<{tag}{attrs} id="{anchor}" data-chapter-number="{chapter}">'
+                f'<{tag}{attrs} id="{anchor}" data-chapter-number="{chapter}" '
+                f'data-chapter-page="{url}">'
                 f'<span class="chapter-number">{chapter}</span> {body}</{tag}>'
             )
         return match.group(0)
