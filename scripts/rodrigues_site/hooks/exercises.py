@@ -23,9 +23,11 @@ block, and its ``??? success "Solution"`` block leaves the page (``on_page_markd
 place a link "Solution" goes to the solutions book, which gets every solution, under the
 heading "Solution to Exercise 2.1 (...)" with the exercise's label as its id, a link back to
 the exercise, and the solution's text; its headings are marked ``data-search-exclude``
-(Material's search leaves their sections out, so no search preview gives an answer away). A display labelled inside a
-solution is published on the solutions book (the math hook's link targets are moved there);
-its old anchor on the exercises page stays, at the exercise's link to the solution.
+(Material's search leaves their sections out, so no search preview gives an answer away). A
+display labelled inside a solution is published on the solutions book (the math hook's link
+targets are moved there); its old anchor on the exercises page stays, at the exercise's link
+to the solution. Each chapter section names its chapter's page (``data-chapter-page``), for
+the print of the section as that chapter's problem sheet.
 
 Warnings (so that ``mkdocs build --strict`` fails): an exercise without an ``ex-`` label or
 without a difficulty 1, 2 or 3, a duplicate label, a ``data-chapter`` that names no numbered
