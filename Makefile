@@ -22,6 +22,7 @@ help:
 	@echo "make test    install what the tests need and run the whole test suite"
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the site as a book, site/rodrigues.pdf, and each chapter as site/NAME.pdf"
+	@echo "             (with its problem sheet, site/NAME-exercises.pdf, and site/solutions.pdf)"
 	@echo "make weight  build the site, then measure what Chromium downloads for each page"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"

@@ -9,6 +9,8 @@ Usage::
 ``print_page.html`` (made by the print-site plugin) to ``SITE_DIR/rodrigues.pdf`` unless
 ``--output`` says otherwise; each numbered chapter ``NAME.html`` is printed to ``NAME.pdf`` in
 ``--handouts`` (default: beside the page, so the PDF's address is the page's with ``.pdf``).
+With the handouts come each chapter's problem sheet, its section of the exercises page alone
+(exercises and hints, no solution), as ``NAME-exercises.pdf``, and the solutions book.
 
 Each document gets, in headless Chromium driven by Playwright (over ``file://``, offline, with
 the pages' own scripts off):
