@@ -137,7 +137,7 @@ def source_solutions() -> dict[str, str]:
 
 def test_every_exercise_has_a_folded_hint_and_a_link_to_its_solution(site: Any) -> None:
     after = after_each_exercise(site, PAGE, "exercise")
-    assert set(after) == set(PUBLISHED) | set(after), "an exercise lost its heading"
+    assert set(PUBLISHED) <= set(after), "an exercise lost its heading"
     for label, elements in after.items():
         details = [e for e in elements if e.tag == "details"]
         summaries = [" ".join(d.find_all("summary")[0].text().split()) for d in details]
@@ -172,6 +172,24 @@ def test_solutions_book_holds_every_solution(site: Any) -> None:
         assert site.resolve(BOOK, back[0].attrs["href"]) == (PAGE, label)
         missing = shingles(source_plain(sources[label]), 5) - shingles(plain(book[label]), 5)
         assert not missing, f"{BOOK}#{label} lacks the source's {sorted(missing)[:3]}"
+
+
+def test_equations_of_solutions_move_to_the_book_and_old_links_still_land(site: Any) -> None:
+    """A display labelled in a solution is shown, numbered, in the book; a link to its old
+    anchor on the exercises page lands at its exercise, beside the link to the solution."""
+    labels = re.findall(r"\\label\{eq:([^}]+)\}", "".join(source_solutions().values()))
+    assert labels, "no solution has a labelled display: this test checks nothing"
+    book, page = site.page(BOOK), site.page(PAGE)
+    for label in labels:
+        anchor = f"eq-{label}"
+        shown = book.ids.get(anchor)
+        assert shown is not None, f"{BOOK} lacks #{anchor}"
+        assert "equation" in shown.classes()
+        assert "data-number" in shown.attrs
+        old = page.ids.get(anchor)
+        assert old is not None, f"{PAGE}#{anchor} no longer lands"
+        assert old.parent is not None
+        assert "exercise-solution-link" in old.parent.classes()
 
 
 def test_search_index_holds_no_solution(site: Any, site_dir: Path) -> None:
