@@ -212,6 +212,21 @@ pages:
       - ex-coefficient-no-cancellation
       - ex-principal-log
       - ex-axis-symmetric-part
+      - ex-hat-vee
+      - ex-axis-angle-zero
+      - ex-hat-kernel-rank
+      - ex-series-tail
+      - ex-series-even-odd
+      - ex-euler-parity-split
+      - ex-euler-quarter-turns
+      - ex-regrouped-seven
+      - ex-geometry-split
+      - ex-geometry-complex-plane
+      - ex-scaling-squaring
+      - ex-threshold-cost
+      - ex-angle-atan2
+      - ex-nearest-rotation
+      - ex-original-referee
   original-derivation.md:
     equations:
       - eq:original-start

@@ -26,25 +26,46 @@ PUBLISHED = {
     "ex-angle-rate": "1.4",
     "ex-group-law": "1.5",
     "ex-euler-steps": "1.6",
-    "ex-varying-axis": "1.7",
     "ex-hat-commutator": "2.1",
     "ex-conjugate-axis": "2.2",
+    "ex-hat-vee": "2.3",
+    "ex-axis-angle-zero": "2.4",
+    "ex-hat-kernel-rank": "2.5",
     "ex-exp-is-rotation": "3.1",
-    "ex-partial-sums-orthogonality": "3.2",
-    "ex-euler-half-turn": "4.1",
+    "ex-series-tail": "3.2",
+    "ex-series-even-odd": "3.3",
+    "ex-euler-parity-split": "4.1",
+    "ex-euler-quarter-turns": "4.2",
     "ex-cube-cayley-hamilton": "5.1",
     "ex-every-power": "5.2",
     "ex-trace": "6.1",
     "ex-vector-form": "6.2",
     "ex-half-turn": "6.3",
+    "ex-regrouped-seven": "6.4",
     "ex-chordal-distance": "7.1",
+    "ex-geometry-split": "7.2",
+    "ex-geometry-complex-plane": "7.3",
     "ex-first-two-errors": "8.1",
     "ex-terms-from-bound": "8.2",
     "ex-linear-growth": "8.3",
+    "ex-partial-sums-orthogonality": "8.4",
+    "ex-euler-half-turn": "8.5",
     "ex-naive-series-limit": "9.1",
     "ex-coefficient-no-cancellation": "9.2",
+    "ex-scaling-squaring": "9.3",
+    "ex-threshold-cost": "9.4",
     "ex-principal-log": "10.1",
     "ex-axis-symmetric-part": "10.2",
+    "ex-varying-axis": "10.3",
+    "ex-angle-atan2": "10.4",
+    "ex-nearest-rotation": "10.5",
+    "ex-original-referee": "12.1",
+}
+#: Exercises that moved to another chapter, by their old number: the page says where they went.
+MOVED = {
+    "1.7": "ex-varying-axis",
+    "3.2": "ex-partial-sums-orthogonality",
+    "4.1": "ex-euler-half-turn",
 }
 LEVEL_NAMES = {"1": "routine", "2": "standard", "3": "challenging"}
 
@@ -104,6 +125,17 @@ def test_published_numbers_do_not_move(site: Any) -> None:
     assert built == PUBLISHED, (
         "exercise numbers changed: if on purpose, update PUBLISHED and CHANGELOG.md"
     )
+
+
+def test_the_page_says_where_the_moved_exercises_went(site: Any) -> None:
+    note = next(p for p in site.page(PAGE).article.find_all("p")
+                if p.attrs.get("id") == "moved-exercises")  # fmt: skip
+    text = " ".join(note.text().split())
+    for old, label in MOVED.items():
+        assert PUBLISHED[label] != old, (label, "did not move")
+        assert f"Exercise {old} is now Exercise {PUBLISHED[label]}" in text, (old, text)
+    links = [a.attrs["data-label"] for a in note.find_all("a", "exref")]
+    assert links == list(MOVED.values())
 
 
 def test_every_solution_is_folded(site: Any) -> None:
