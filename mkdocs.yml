@@ -62,6 +62,7 @@ nav:
       - inverse.md
       - performance.md
   - exercises.md
+  - teaching.md
   - original-derivation.md
   - Appendix: appendix.md
   - notation.md
@@ -136,6 +137,7 @@ hooks:
   - scripts/hooks/katex.py
   - scripts/hooks/figures.py
   - scripts/hooks/exercises.py
+  - scripts/hooks/teaching.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
   - scripts/hooks/print_page.py
