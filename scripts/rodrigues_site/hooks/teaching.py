@@ -204,11 +204,13 @@ def lecture_markdown(plan: str, index: int, lecture: dict[str, Any], page: Page)
     rows: list[str] = []
     taught: list[str] = []
     total = 0
+    shown: str | None = None
     for part in lecture.get("parts") or []:
         minutes = int(part.get("minutes", 0))
         total += minutes
         if "activity" in part:
-            rows.append(f"| Exercise: {part['activity']} | {minutes} |")
+            rows.append(f"| | Exercise: {part['activity']} | {minutes} |")
+            shown = None
             continue
         uri, section = str(part.get("page")), squash(str(part.get("section")))
         chapter = STATE.chapters.get(uri)
@@ -219,15 +221,18 @@ def lecture_markdown(plan: str, index: int, lecture: dict[str, Any], page: Page)
         heading = chapter.headings[section]
         recap = " (revision)" if part.get("recap") else ""
         link = f"[{heading}]({uri}#{anchor(heading)})"
-        rows.append(f"| {chapter_name(chapter)}: {link}{recap} | {minutes} |")
+        # The chapter is named on the first row of its run of sections only.
+        name = chapter_name(chapter) if uri != shown else ""
+        shown = uri
+        rows.append(f"| {name} | {link}{recap} | {minutes} |")
         if not part.get("recap") and uri not in taught:
             taught.append(uri)
-    rows.append(f"| **Total** | **{total}** |")
+    rows.append(f"| | **Total** | **{total}** |")
     lines = [
         f"### Lecture {index}: {lecture['title']} {{#{plan}-lecture-{index}}}",
         "",
-        "| Part | Minutes |",
-        "| --- | ---: |",
+        "| Chapter | Section | Minutes |",
+        "| --- | --- | ---: |",
         *rows,
         "",
     ]
