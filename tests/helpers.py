@@ -81,6 +81,7 @@ def build_site(
     docs = project / "docs"
     docs.mkdir(parents=True)
     for name, text in pages.items():
+        (docs / name).parent.mkdir(parents=True, exist_ok=True)
         (docs / name).write_text(textwrap.dedent(text).lstrip("\n"), encoding="utf-8")
     nav_yaml = "".join(f"  - {name}\n" for name in (nav or list(pages)))
     (project / "mkdocs.yml").write_text(f"{config}nav:\n{nav_yaml}", encoding="utf-8")
