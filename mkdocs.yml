@@ -138,6 +138,7 @@ hooks:
   - scripts/hooks/figures.py
   - scripts/hooks/exercises.py
   - scripts/hooks/teaching.py
+  - scripts/hooks/slides.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
   - scripts/hooks/print_page.py

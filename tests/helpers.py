@@ -50,6 +50,20 @@ def chromium_executable() -> str | None:
     return CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")
 
 
+def deck_pages() -> list[str]:
+    """The lectures' slide decks the slides hook writes: one per lecture of each plan."""
+    # Imported here: the library's tests import this module where only the library is installed.
+    import yaml
+
+    teaching = Path(__file__).resolve().parents[1] / "docs" / "data" / "teaching.yml"
+    text = teaching.read_text(encoding="utf-8")
+    return [
+        f"slides/{plan['id']}-lecture-{i}.html"
+        for plan in yaml.safe_load(text)["plans"]
+        for i in range(1, len(plan["lectures"]) + 1)
+    ]
+
+
 @dataclass
 class Build:
     """What ``mkdocs build --strict`` of a throwaway project gave: exit status, log, site."""

@@ -39,7 +39,7 @@ from typing import Any
 import pytest
 import yaml
 
-from helpers import CHROMIUM, chromium_executable
+from helpers import CHROMIUM, chromium_executable, deck_pages
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -112,7 +112,7 @@ def nav_pages() -> list[str]:
 
 @pytest.fixture(scope="session")
 def expected_pages() -> list[str]:
-    return all_pages()
+    return [*all_pages(), *deck_pages()]
 
 
 @pytest.fixture(scope="session")

@@ -35,10 +35,11 @@ from typing import Any
 import yaml
 
 # The toc extension's own slugify (MkDocs' default), so that links match the headings' ids.
-from markdown.extensions.toc import slugify  # type: ignore[import-untyped]
+from markdown.extensions.toc import slugify, unique  # type: ignore[import-untyped]
 from mkdocs.structure.files import Files
 from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
+from mkdocs.utils import get_relative_url
 from mkdocs.utils.meta import get_data
 
 from rodrigues_site import notebooks
@@ -53,7 +54,8 @@ DATA = "data/teaching.yml"
 #: The line that opens a chapter's list of objectives, and one bullet of that list.
 GIVES_RE = re.compile(r"^([ \t]*)\*\*Gives:\*\* after this chapter you can[ \t]*\n", re.MULTILINE)
 MARKER_RE = re.compile(r"^<!-- teaching:(plan [a-z0-9-]+|objectives) -->[ \t]*$", re.MULTILINE)
-HEADING_RE = re.compile(r"^#{2,6}[ \t]+(.*?)[ \t]*(?:\{[^}]*\})?[ \t]*$", re.MULTILINE)
+HEADING_RE = re.compile(r"^(#{1,6})[ \t]+(.*?)[ \t]*(?:\{([^}]*)\})?[ \t]*$", re.MULTILINE)
+ID_RE = re.compile(r"(?:^|\s)#([A-Za-z][\w.:-]*)")
 H1_RE = re.compile(r"^#[ \t]+(.*?)[ \t]*$", re.MULTILINE)
 
 
@@ -86,15 +88,23 @@ def objectives_of(source: str) -> list[str]:
     return [squash(item).rstrip(";.") for item in items]
 
 
-def headings_of(source: str) -> dict[str, str]:
-    """The section headings of a page (levels 2 to 6), as written, by their squashed text."""
-    body = FENCE_RE.sub("", source)
-    return {squash(m.group(1)): m.group(1) for m in HEADING_RE.finditer(body)}
-
-
-def anchor(heading: str) -> str:
-    """The id that the toc extension gives a heading (its text without code marks)."""
-    return str(slugify(html.unescape(heading.replace("`", "")), "-"))
+def headings_of(source: str) -> dict[str, tuple[str, str]]:
+    """The section headings of a page (levels 2 to 6) by their squashed text: each as written,
+    with the id the toc extension gives it (its slug, made unique in page order as the toc
+    does: a section named like the page's title gets ``_1``)."""
+    used: set[str] = set()
+    out: dict[str, tuple[str, str]] = {}
+    for m in HEADING_RE.finditer(FENCE_RE.sub("", source)):
+        hashes, text, attrs = m.groups()
+        explicit = ID_RE.search(attrs or "")
+        if explicit:
+            ident = explicit.group(1)
+            used.add(ident)
+        else:
+            ident = unique(slugify(html.unescape(text.replace("`", "")), "-"), used)
+        if len(hashes) > 1:
+            out.setdefault(squash(text), (text, ident))
+    return out
 
 
 @dataclass
@@ -103,7 +113,7 @@ class Chapter:
     number: str | None
     title: str
     objectives: list[str]
-    headings: dict[str, str]
+    headings: dict[str, tuple[str, str]]
     notebook: bool
 
 
@@ -191,6 +201,11 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     return nav
 
 
+def deck_name(plan: str, index: int) -> str:
+    """The path in the site of a lecture's slides (written by the slides hook)."""
+    return f"slides/{plan}-lecture-{index}.html"
+
+
 def chapter_name(chapter: Chapter) -> str:
     return f"{chapter.number} {chapter.title}" if chapter.number else chapter.title
 
@@ -218,9 +233,9 @@ def lecture_markdown(plan: str, index: int, lecture: dict[str, Any], page: Page)
             log.warning("%s: plan %s, lecture %d: no section %r on %s", DATA, plan, index,
                         section, uri)  # fmt: skip
             continue
-        heading = chapter.headings[section]
+        heading, ident = chapter.headings[section]
         recap = " (revision)" if part.get("recap") else ""
-        link = f"[{heading}]({uri}#{anchor(heading)})"
+        link = f"[{heading}]({uri}#{ident})"
         # The chapter is named on the first row of its run of sections only.
         name = chapter_name(chapter) if uri != shown else ""
         shown = uri
@@ -251,6 +266,9 @@ def lecture_markdown(plan: str, index: int, lecture: dict[str, Any], page: Page)
     ]  # fmt: skip
     if books:
         lines += [f"**Notebooks:** {', '.join(books)}.", ""]
+    deck = get_relative_url(deck_name(plan, index), page.url)
+    # Single quotes: the print page rewrites every double-quoted link to a page as an anchor.
+    lines += [f"**Slides:** <a href='{deck}'>the lecture's deck</a> (press S for the notes).", ""]
     handouts = [f"`{c.src_uri[:-3]}.pdf`" for c in chapters if c.number]
     if handouts:
         where = "the chapters' PDFs, which `make pdf` writes beside their pages"
