@@ -3,7 +3,8 @@
 * There is a deck for every lecture of every plan of ``docs/data/teaching.yml``, and the
   teaching page links each lecture's deck.
 * Every equation on a slide shows the number it has on its page and links to its anchor
-  there; every section title links to its heading.
+  there; every section title links to its heading; every figure shows the SVG of each
+  palette and links to the page's figure of the same number.
 * One deck, opened from the file system in Chromium at 1280 x 720 in both palettes: reveal.js
   starts, every slide is counted, no request leaves the machine and no error is logged.
 """
@@ -53,6 +54,23 @@ def test_slide_equations_show_and_link_the_page_numbers(site: Any) -> None:
             assert heading.tag == "h2", (deck, fragment)
             assert " ".join(heading.text().split()).startswith(link.text().strip())
     assert checked >= 100, checked
+
+
+def test_slide_figures_show_both_palettes_and_link_the_page(site: Any) -> None:
+    checked = 0
+    for deck in DECKS:
+        for figure in site.page(deck).root.find_all("figure", "deck-figure"):
+            link = figure.find_all("a", "slide-figref")[0]
+            target, fragment = site.resolve(deck, link.attrs["href"])
+            original = site.page(target).ids[fragment]
+            number = figure.attrs["data-number"]
+            assert f"Figure {number}:" in " ".join(original.text().split()), (deck, fragment)
+            sources = [s.attrs["srcset"] for s in figure.find_all("source")]
+            image = figure.find_all("img")[0]
+            assert sources == [image.attrs["src"].replace(".svg", "-dark.svg")], (deck, sources)
+            assert image.attrs.get("alt"), (deck, fragment)
+            checked += 1
+    assert checked >= 5, checked
 
 
 @pytest.mark.parametrize("palette", ["light", "dark"])

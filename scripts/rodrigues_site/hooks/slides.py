@@ -4,7 +4,9 @@ One job: the decks. For each lecture of ``docs/data/teaching.yml`` (read by the 
 hook), ``slides/PLAN-lecture-N.html`` holds a title slide (the lecture, its chapters and
 objectives), one slide per section taught with the section's numbered equations as the page
 renders them (the same numbers, each linking back to its anchor on the page) and the
-section's opening paragraph as speaker notes, a slide of the exercises by number, and a last
+section's opening paragraph as speaker notes, a slide for each of its figures (the SVG of
+the reader's palette; an interactive figure by its static counterpart), a slide of the
+exercises by number, and a last
 slide "Before next time". reveal.js comes from ``node_modules`` (the lock file's version) and
 is served with the site under ``assets/reveal/``: nothing is loaded from elsewhere, and a deck
 opens from the file system as well as from a server. The light and the dark theme follow the
@@ -58,13 +60,27 @@ EQUATION_RE = re.compile(
 # narrow equation: the slide shows KaTeX's own tag and a link back instead.
 TOOLS_RE = re.compile(r'<span class="equation-(?:tools|number-narrow)"[^>]*>.*?</span>', re.DOTALL)
 PARAGRAPH_RE = re.compile(r"<p>(.*?)</p>", re.DOTALL)
+FIGURE_RE = re.compile(r'<figure\b[^>]*\bid="(fig-[^"]+)"[^>]*>(.*?)</figure>', re.DOTALL)
+FIGURE_NUMBER_RE = re.compile(r'<span class="figure-number">Figure ([^:<]+):')
+IMG_RE = re.compile(r"<img\b[^>]*>")
+ATTR_RE = re.compile(r'([\w-]+)="([^"]*)"')
 HREF_RE = re.compile(r'href="([^"]*)"')
+
+
+@dataclass
+class Figure:
+    anchor: str
+    number: str
+    alt: str
+    light: str  # the SVGs of the two palettes, from the site's root
+    dark: str
 
 
 @dataclass
 class Section:
     equations: list[tuple[str, str, str]]  # (anchor, number, HTML without the page's tools)
     notes: str
+    figures: list[Figure] = field(default_factory=list)
 
 
 @dataclass
@@ -112,6 +128,21 @@ def _relink(fragment: str, page_url: str) -> str:
     return HREF_RE.sub(fix, fragment)
 
 
+def _figures(body: str) -> list[Figure]:
+    """The section's figures with both palettes' SVGs (an interactive one by its static SVG)."""
+    out: list[Figure] = []
+    for match in FIGURE_RE.finditer(body):
+        number = FIGURE_NUMBER_RE.search(match.group(2))
+        for img in IMG_RE.findall(match.group(2)):
+            attrs = dict(ATTR_RE.findall(img))
+            if number and "data-src-light" in attrs and "data-src-dark" in attrs:
+                light, dark = attrs["data-src-light"], attrs["data-src-dark"]
+                alt = attrs.get("alt", "")
+                out.append(Figure(match.group(1), number.group(1).strip(), alt, light, dark))
+                break
+    return out
+
+
 def _copy(equation: str, anchor: str) -> str:
     """A page's equation for a slide: the page's anchor and label stay the page's own."""
     start = equation.index(">") + 1
@@ -135,7 +166,7 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
         ]
         first = PARAGRAPH_RE.search(body)
         notes = _relink(first.group(1), page.url) if first else ""
-        STATE.sections[(uri, head.group(1))] = Section(equations, notes)
+        STATE.sections[(uri, head.group(1))] = Section(equations, notes, _figures(body))
     return html_text
 
 
@@ -192,6 +223,16 @@ def deck(plan: dict[str, Any], index: int) -> str:
                 if anchor
             )
             slides.append(_slide(f"<small>{name}</small><br>{head}", body, section.notes))
+        for figure in section.figures:
+            dark = f'<source srcset="../{figure.dark}" media="(prefers-color-scheme: dark)">'
+            picture = f'<picture>{dark}<img src="../{figure.light}" alt="{figure.alt}"></picture>'
+            caption = (
+                f'<figcaption><a class="slide-figref" href="../{url}#{figure.anchor}">'
+                f"Figure {figure.number} on the page</a></figcaption>"
+            )
+            body = f'<figure class="deck-figure" data-number="{figure.number}">'
+            body += f"{picture}{caption}</figure>"
+            slides.append(_slide(f"<small>{name}</small><br>{head}", body, section.notes))
     chapters = "".join(
         f"<li>{html.escape(teaching.chapter_name(teaching.STATE.chapters[uri]))}</li>"
         for uri in taught
@@ -241,6 +282,8 @@ TEMPLATE = """<!DOCTYPE html>
 .reveal .slide-eqref {{ display: block; font-size: 0.5em; text-align: right; }}
 .reveal ul {{ font-size: 0.8em; }}
 .reveal .katex-display {{ margin: 0.3em 0; }}
+.reveal .deck-figure img {{ max-height: 430px; margin: 0; }}
+.reveal .deck-figure figcaption {{ font-size: 0.5em; }}
 </style>
 </head>
 <body>
