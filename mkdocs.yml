@@ -63,6 +63,7 @@ nav:
       - performance.md
   - exercises.md
   - solutions.md
+  - teaching.md
   - original-derivation.md
   - Appendix: appendix.md
   - notation.md
@@ -137,6 +138,8 @@ hooks:
   - scripts/hooks/katex.py
   - scripts/hooks/figures.py
   - scripts/hooks/exercises.py
+  - scripts/hooks/teaching.py
+  - scripts/hooks/slides.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
   - scripts/hooks/print_page.py
