@@ -138,6 +138,7 @@ def source_plain(markdown: str) -> str:
     text = re.sub(r"\$\$.*?\$\$|\$[^$]*\$", " ", markdown, flags=re.DOTALL)
     text = re.sub(r"\\(?:eqref|exref)\{[^}]*\}", " ", text)
     text = re.sub(r"\]\([^)]*\)", "]", text)  # a link's target is not shown
+    text = re.sub(r"^[ \t]*(?:\d+\.|[-*])[ \t]", " ", text, flags=re.MULTILINE)  # list markers
     return re.sub(r"^[ \t]*```\w*$", " ", text, flags=re.MULTILINE)
 
 
