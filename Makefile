@@ -41,8 +41,9 @@ node_modules/.package-lock.json: package-lock.json package.json
 
 env: .venv/.synced node_modules/.package-lock.json
 
+# The local address is site_url for serving only (instant navigation needs it); builds have none.
 serve: env
-	$(RUN) mkdocs serve --dev-addr 127.0.0.1:8000 --livereload
+	RODRIGUES_SITE_URL=http://127.0.0.1:8000/ $(RUN) mkdocs serve --dev-addr 127.0.0.1:8000 --livereload
 
 build: env
 	$(RUN) mkdocs build --strict

@@ -4,8 +4,12 @@ site_description: >-
   matrix, with the convergence and floating-point behaviour of the series measured by a small
   exact Python library.
 site_author: The rodrigues authors
-# Instant navigation needs site_url to match the serving origin (port included).
-site_url: !ENV [RODRIGUES_SITE_URL, "http://127.0.0.1:8000/"]
+# The public addresses of the site and of its repository: the one setting of each, read by
+# every page, notebook, PDF and citation. Unset (a plain build), whatever depends on them is
+# left out. Instant navigation needs site_url to match the serving origin: `make serve` sets
+# it to its local address for serving only.
+site_url: !ENV [RODRIGUES_SITE_URL, null]
+repo_url: !ENV [RODRIGUES_REPO_URL, null]
 copyright: >-
   Text and figures CC BY 4.0, code MIT &middot; The rodrigues authors
 # The URLs are part of every citation: page.html#eq-label. They stay this way for good.
@@ -138,6 +142,7 @@ hooks:
   - scripts/hooks/exercises.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
+  - scripts/hooks/site_address.py
   - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
 

@@ -106,3 +106,12 @@ def assert_build_fails(result: Build, *needles: str) -> None:
     assert matching, f"no warning names all of {needles!r}; the warnings were:\n" + "\n".join(
         lines
     )
+
+
+def uv() -> str:
+    """The uv that runs this session: `uv run` exports it as UV; else PATH or .tools/."""
+    root = Path(__file__).resolve().parents[1]
+    for candidate in (os.environ.get("UV"), shutil.which("uv"), root / ".tools/bin/uv"):
+        if candidate and Path(candidate).is_file():
+            return str(candidate)
+    pytest.fail("uv not found (neither $UV, nor on PATH, nor .tools/bin/uv): run `make env`")

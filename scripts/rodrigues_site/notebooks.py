@@ -10,11 +10,16 @@ and figure references point at the site (``\eqref{eq:x}`` becomes a link "(8.2)"
 stays TeX for Jupyter to render, the site's own macros (``\cross``) are expanded. What the
 page folds (a solution) the notebook folds: its text in ``<details>``, its code cells hidden.
 
-The first code cell installs what the kernel lacks, then imports the library: the wheel that
-the site serves next to the notebooks (``rodrigues`` is not on PyPI) with its ``reference``
-extra, from the same folder when the notebook was unpacked from the archive of all notebooks,
-else from the site's address; and each other package the chapter's examples import that the
-kernel lacks (numpy, mpmath, and SciPy, which two chapters compare with).
+The first code cell installs what the kernel lacks, then imports the library: the library's
+own wheel, which the cell carries base64-encoded (``rodrigues`` is not on PyPI, and a notebook
+downloaded alone has no site to fetch it from), with its ``reference`` extra and the
+dependencies pip takes from the package index; and each other package the chapter's examples
+import that the kernel lacks (SciPy, which two chapters compare with). When pip cannot
+install them, the cell stops with the exact command to run.
+
+Links point at the site only when the build has its public address (``site_url``): without
+one, a reference keeps its number as plain text, since a relative link would be dead in a
+notebook that left the site.
 
 The notebooks are written by :mod:`nbformat` with fixed cell ids and no execution counts or
 timestamps, so that two builds give the same bytes; :func:`archive` zips them with fixed
@@ -24,9 +29,11 @@ dates. Used by ``scripts/rodrigues_site/hooks/notebooks.py`` at build time, and 
 from __future__ import annotations
 
 import ast
+import base64
 import io
 import posixpath
 import re
+import string
 import sys
 import textwrap
 import zipfile
@@ -86,7 +93,10 @@ class Links:
     #: mkdocstrings identifier (``rodrigues.cross.hat``) -> page URL; the anchor is the id.
     api: Mapping[str, str] = field(default_factory=dict)
 
-    def url(self, page_url: str, anchor: str = "") -> str:
+    def url(self, page_url: str, anchor: str = "") -> str | None:
+        """The page's public address, or None when the build has none (no link then)."""
+        if not self.site_url:
+            return None
         base = self.site_url if self.site_url.endswith("/") else self.site_url + "/"
         return base + page_url + (f"#{anchor}" if anchor else "")
 
@@ -109,10 +119,10 @@ class Chapter:
 
 @dataclass(frozen=True)
 class Wheel:
-    """The wheel the first cell installs when the kernel lacks the library."""
+    """The wheel the first cell carries and installs when the kernel lacks the library."""
 
     filename: str
-    url: str
+    data: bytes
 
 
 @dataclass
@@ -290,23 +300,26 @@ def expand_macros(tex: str, table: Mapping[str, str]) -> str:
 def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -> str:
     """A paragraph of the page as notebook Markdown: references made links to the site."""
 
+    def linked(text: str, url: str | None) -> str:
+        return f"[{text}]({url})" if url else text
+
     def eqref(m: re.Match[str]) -> str:
         found = links.equations.get(m["label"])
         if found is None:
             return m.group(0)
         number, page = found
-        return f"[({number})]({links.url(page, 'eq-' + m['label'].split(':', 1)[1])})"
+        return linked(f"({number})", links.url(page, "eq-" + m["label"].split(":", 1)[1]))
 
     def figref(m: re.Match[str]) -> str:
         found = links.figures.get(m["id"])
         if found is None:
             return "the figure"
         number, page = found
-        return f"[Figure {number}]({links.url(page, m['id'])})"
+        return linked(f"Figure {number}", links.url(page, m["id"]))
 
     def autoref(m: re.Match[str]) -> str:
         page = links.api.get(m["id"])
-        return f"[{m['text']}]({links.url(page, m['id'])})" if page else m["text"]
+        return linked(m["text"], links.url(page, m["id"]) if page else None)
 
     def link(m: re.Match[str]) -> str:
         target = m["target"]
@@ -319,7 +332,7 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
             path = re.sub(r"\.md$", ".html", path)
         else:
             path = chapter.url
-        return f"[{m['text']}]({links.url(path, anchor)})"
+        return linked(m["text"], links.url(path, anchor))
 
     text = ATTR_LIST_RE.sub("", text)
     text = FOOTNOTE_RE.sub("", text)
@@ -375,34 +388,84 @@ def imported_modules(sources: list[str]) -> set[str]:
     return found
 
 
+#: The first cell; ``$name`` fields are filled in by :func:`setup_source`.
+SETUP_CELL = string.Template(
+    """\
+$header
+import base64
+import importlib
+import importlib.util
+import pathlib
+import shlex
+import subprocess
+import sys
+import tempfile
+
+WHEEL = "$filename"
+WANTED = {$wanted}
+
+
+def install(wheel: str) -> None:
+    missing = [module for module in WANTED if importlib.util.find_spec(module) is None]
+    if not missing:
+        return
+    saved = pathlib.Path(tempfile.mkdtemp()) / WHEEL
+    saved.write_bytes(base64.b64decode(wheel))
+    specs = [
+        f"{WANTED[module]} @ {saved.as_uri()}" if module == "rodrigues" else WANTED[module]
+        for module in missing
+    ]
+    command = [sys.executable, "-m", "pip", "install", "--quiet", *specs]
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    importlib.invalidate_caches()
+    if done.returncode == 0:
+        return
+    # The wheel is kept beside the notebook, for the command below.
+    kept = pathlib.Path.cwd() / WHEEL
+    kept.write_bytes(saved.read_bytes())
+    by_hand = [
+        f"{kept.name}[$extra]" if module == "rodrigues" else WANTED[module] for module in missing
+    ]
+    print((done.stdout + done.stderr).strip()[-2000:], file=sys.stderr)
+    raise RuntimeError(
+        f"pip could not install {', '.join(missing)} into {sys.executable}. In a terminal, "
+        f"in the folder {kept.parent}, with network access, run\\n\\n    "
+        + shlex.join([sys.executable, "-m", "pip", "install", *by_hand])
+        + "\\n\\n(if it says there is no module named pip, first run "
+        + shlex.join([sys.executable, "-m", "ensurepip"])
+        + "), then restart the kernel and run this cell again."
+    )
+
+
+install("$data")
+
+import rodrigues
+
+print("rodrigues", rodrigues.__version__)"""
+)
+
+
 def setup_source(wheel: Wheel, others: list[str]) -> str:
-    """The first cell: install what is missing (the library from the site's wheel, and the
-    packages ``others`` that the cells import, by their PyPI names), then import it. Each is
-    looked up on its own: a Python may have the library but not mpmath, say."""
-    wanted = [f'"rodrigues": f"rodrigues[{EXTRA}] @ {{source}}"']
+    """The first cell: install what is missing (the library from the wheel it carries, and
+    the packages ``others`` that the cells import, by their PyPI names), then import it. Each
+    is looked up on its own: a Python may have the library but not mpmath, say."""
+    wanted = [f'"rodrigues": "rodrigues[{EXTRA}]"']
     wanted += [f'"{name}": "{name}"' for name in sorted(others)]
-    return textwrap.dedent(
-        f"""\
-        # Run this cell first. It installs what this Python lacks: the library from the wheel
-        # beside this notebook (the zip of all notebooks holds one), else from the site, with
-        # numpy and mpmath (for the high-precision checks); and what the examples compare with.
-        import importlib.util
-        import pathlib
-        import shlex
-
-        wheel = pathlib.Path("{wheel.filename}")
-        source = wheel.resolve().as_uri() if wheel.exists() else "{wheel.url}"
-        wanted = {{{", ".join(wanted)}}}
-        missing = [
-            spec for module, spec in wanted.items() if importlib.util.find_spec(module) is None
-        ]
-        if missing:
-            packages = " ".join(shlex.quote(spec) for spec in missing)
-            %pip install --quiet {{packages}}
-
-        import rodrigues
-
-        print("rodrigues", rodrigues.__version__)"""
+    named = "".join(f", and {name}" for name in sorted(others) if name not in ("numpy", "mpmath"))
+    header = (
+        "Run this cell first. It installs what this Python lacks, then imports the library: "
+        "rodrigues from its wheel, which this cell carries base64-encoded in the call "
+        "install(...) below (the notebook needs no other file), with numpy and mpmath (for "
+        f"the high-precision checks){named}, by pip from the package index. If pip cannot "
+        "install them (no network, or no pip in this Python), the cell stops and prints the "
+        "command to run in a terminal: run it, restart the kernel and run this cell again."
+    )
+    return SETUP_CELL.substitute(
+        header="\n".join("# " + line for line in textwrap.wrap(header, 86)),
+        filename=wheel.filename,
+        wanted=", ".join(wanted),
+        extra=EXTRA,
+        data=base64.b64encode(wheel.data).decode("ascii"),
     )
 
 
@@ -410,9 +473,10 @@ def notebook(chapter: Chapter, links: Links, wheel: Wheel) -> nbformat.NotebookN
     """The chapter's notebook (not executed)."""
     table = macros()
     page_link = links.url(chapter.url)
+    named = f"[{chapter.title}]({page_link})" if page_link else f"*{chapter.title}*"
     intro = (
         f"# {chapter.title}\n\n"
-        f"The examples of the chapter [{chapter.title}]({page_link}) of *Rodrigues' "
+        f"The examples of the chapter {named} of *Rodrigues' "
         "formula, from the exponential*, with the first lines of each section. Run the "
         "cells in order: each one builds on the ones before, as on the page, and prints "
         "what the page prints.\n\n"
@@ -450,7 +514,8 @@ def notebook(chapter: Chapter, links: Links, wheel: Wheel) -> nbformat.NotebookN
             parts += [text(i) for i in section_text(all_blocks, index)]
             if block.level > 1:
                 target = links.url(chapter.url, next(anchors, ""))
-                parts.append(f"[This section on the site]({target})")
+                if target:
+                    parts.append(f"[This section on the site]({target})")
             cells.append(new_markdown_cell("\n\n".join(parts)))
         elif block.kind == "prose":
             lead = index

@@ -22,7 +22,6 @@ import email.message
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tarfile
@@ -36,7 +35,7 @@ import pytest
 import tomllib
 import yaml
 
-from helpers import BIN, tool
+from helpers import BIN, tool, uv
 
 ROOT = Path(__file__).resolve().parents[2]
 WORKFLOWS = ROOT / ".github" / "workflows"
@@ -44,14 +43,6 @@ PACKAGE = ROOT / "src" / "rodrigues"
 
 # `uses: owner/repo[/path]@<40 hex digits>` (local actions `./...` need no pin).
 PINNED_RE = re.compile(r"^[\w.-]+/[\w.-]+(/[\w./-]+)?@[0-9a-f]{40}$")
-
-
-def uv() -> str:
-    """The uv that runs this session: `uv run` exports it as UV; else PATH or .tools/."""
-    for candidate in (os.environ.get("UV"), shutil.which("uv"), ROOT / ".tools/bin/uv"):
-        if candidate and Path(candidate).is_file():
-            return str(candidate)
-    pytest.fail("uv not found (neither $UV, nor on PATH, nor .tools/bin/uv): run `make env`")
 
 
 def run(args: list[str | Path], cwd: Path = ROOT, env: dict[str, str] | None = None) -> str:

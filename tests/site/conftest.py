@@ -4,12 +4,12 @@
   temporary directory. Set ``RODRIGUES_SITE_DIR`` to an already built site to skip the build
   (handy while iterating on the tests; the build itself is then not tested).
 * ``site``: every built HTML page parsed once (no browser), for the link and equation checks.
-* ``server``: a threaded HTTP server for the site on 127.0.0.1. It listens on port 8000 when
-  that port is free, because Material's instant navigation only takes over links listed in
-  ``sitemap.xml``, whose URLs carry ``site_url`` (http://127.0.0.1:8000/), port included.
-  When 8000 is taken (a ``make serve`` running), it listens on a free port and serves
-  ``sitemap.xml`` with ``site_url`` replaced by its own origin: that is byte for byte what a
-  build with ``site_url`` set to that origin would serve there, without a second build.
+* ``server``: a threaded HTTP server for the site on 127.0.0.1 (port 8000 when free).
+  Material's instant navigation only takes over links listed in ``sitemap.xml``, whose URLs
+  carry ``site_url``, port included; a plain build has no ``site_url`` and its sitemap lists
+  nothing. So the server serves ``sitemap.xml`` as a build with ``site_url`` set to its own
+  origin would: ``site_url`` replaced by the origin, or, when the build has none, every built
+  page under the origin, as MkDocs lists them (instant navigation reads only ``<loc>``).
 * ``browser``: Debian's Chromium driven by Playwright, launched once.
 * ``visits``: loads a page over http or ``file://`` in the light or dark palette once, records
   every request, console message and page error, and what the rendered DOM shows; tests
@@ -79,7 +79,8 @@ def _config() -> dict[str, Any]:
 
 
 CONFIG = _config()
-SITE_URL: str = str(CONFIG["site_url"])
+#: The public address the site is built with, or None (a plain build has none).
+SITE_URL: str | None = CONFIG.get("site_url") or None
 
 
 def source_pages() -> list[str]:
@@ -403,7 +404,7 @@ class Site:
         parts = urllib.parse.urlsplit(url)
         if parts.scheme or parts.netloc:
             origin = f"{parts.scheme}://{parts.netloc}/" if parts.scheme else ""
-            if origin and SITE_URL.startswith(origin):
+            if origin and SITE_URL and SITE_URL.startswith(origin):
                 # An absolute link to our own site_url (canonical links): map it back.
                 rel = posixpath_normalize(parts.path.lstrip("/"))
                 return rel or "index.html", urllib.parse.unquote(parts.fragment)
@@ -452,8 +453,7 @@ class QuietHandler(http.server.SimpleHTTPRequestHandler):
 
     def do_GET(self) -> None:
         if self.origin and self.path.split("?")[0] == "/sitemap.xml":
-            body = (Path(self.directory) / "sitemap.xml").read_bytes()
-            body = body.replace(SITE_URL.encode(), self.origin.encode())
+            body = served_sitemap(Path(self.directory), self.origin)
             self.send_response(200)
             self.send_header("Content-Type", "application/xml")
             self.send_header("Content-Length", str(len(body)))
@@ -461,6 +461,20 @@ class QuietHandler(http.server.SimpleHTTPRequestHandler):
             self.wfile.write(body)
             return
         super().do_GET()
+
+
+def served_sitemap(site_dir: Path, origin: str) -> bytes:
+    """``sitemap.xml`` as a build with ``site_url`` = ``origin`` would write it (its ``<loc>``s)."""
+    body = (site_dir / "sitemap.xml").read_bytes()
+    if SITE_URL:
+        return body.replace(SITE_URL.encode(), origin.encode())
+    pages = [p.relative_to(site_dir).as_posix() for p in sorted(site_dir.rglob("*.html"))]
+    locs = [origin] + [origin + page for page in pages if page != NOT_FOUND]
+    entries = "".join(f"<url><loc>{loc}</loc></url>" for loc in locs)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>'
+        f'<urlset xmlns="http://www.sitemaps.org/schemas/sitemap/0.9">{entries}</urlset>'
+    ).encode()
 
 
 @dataclass

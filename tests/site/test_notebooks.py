@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import asyncio
+import base64
 import concurrent.futures
 import doctest
 import re
@@ -133,11 +134,11 @@ def folder(site_dir: Path) -> Path:
 
 
 @pytest.fixture(scope="module")
-def site_url(site_dir: Path) -> str:
-    """The site's own address: the first entry of its sitemap is its root."""
+def site_url(site_dir: Path) -> str | None:
+    """The site's public address (the first entry of its sitemap is its root), or None for a
+    build without one, whose sitemap lists nothing."""
     found = re.search(r"<loc>([^<]+)</loc>", (site_dir / "sitemap.xml").read_text("utf-8"))
-    assert found is not None
-    return found.group(1)
+    return found.group(1) if found else None
 
 
 def test_chapters_with_code_exist() -> None:
@@ -199,7 +200,7 @@ def test_archive_holds_every_notebook_and_the_wheel(folder: Path) -> None:
 
 @pytest.mark.parametrize("chapter", CHAPTERS)
 def test_notebook_is_valid_and_links_into_the_site(
-    site: Any, folder: Path, site_url: str, chapter: str
+    site: Any, folder: Path, site_url: str | None, chapter: str
 ) -> None:
     import nbformat
 
@@ -214,38 +215,47 @@ def test_notebook_is_valid_and_links_into_the_site(
     leftovers = re.findall(r"\\(?:eqref|figref|label|restate|cross|vect)\b", markdown)
     assert not leftovers, f"site-only TeX left in the markdown cells: {sorted(set(leftovers))}"
     bad = []
-    for url in re.findall(r"\]\((" + re.escape(site_url) + r"[^)\s]*)\)", markdown):
+    for url in re.findall(r"\]\(([^)\s]+)\)", markdown):
+        if site_url is None or not url.startswith(site_url):
+            # Without a public address a notebook links nothing of the site: a relative link
+            # would be dead in a notebook that left it.
+            if not re.match(r"https?://", url):
+                bad.append(f"{url}: not an address a notebook alone can open")
+            continue
         target, fragment = site.resolve(f"{chapter}.html", url)
         if target is None or not (site.path / target).is_file():
             bad.append(f"{url}: no such file")
         elif fragment and fragment not in site.page(target).ids:
             bad.append(f"{url}: no #{fragment} on {target}")
     assert not bad, "\n".join(bad)
-    # The first code cell installs from the wheel the site serves next to the notebook, and
-    # is IPython that compiles (the %pip line sits inside an if block).
-    from IPython.core.inputtransformer2 import TransformerManager
-
+    # The first code cell carries the wheel the site serves next to the notebook, byte for
+    # byte, and installs it with its extra.
     setup = next(c for c in nb.cells if c.cell_type == "code").source
-    (wheel,) = (p.name for p in folder.glob("*.whl"))
-    assert f'"{wheel}"' in setup
-    assert f'"{site_url}{FOLDER}/{wheel}"' in setup
-    python = TransformerManager().transform_cell(setup)
-    assert "run_line_magic('pip', 'install --quiet {packages}')" in python, python
-    tree = ast.parse(python)
-    (wanted,) = (
+    tree = ast.parse(setup)
+    assigned = {
+        node.targets[0].id: node.value
+        for node in tree.body
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
+    }
+    (wheel,) = folder.glob("*.whl")
+    assert ast.literal_eval(assigned["WHEEL"]) == wheel.name
+    (call,) = (
         node.value
-        for node in ast.walk(tree)
-        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "wanted"
+        for node in tree.body
+        if isinstance(node, ast.Expr)
+        and getattr(node.value, "func", None) is not None
+        and getattr(node.value.func, "id", "") == "install"  # type: ignore[attr-defined]
     )
-    assert isinstance(wanted, ast.Dict)
-    modules = [ast.literal_eval(key) for key in wanted.keys if key is not None]
-    # The library's own line: the wheel with an extra, installed by a direct reference.
-    library = ast.unparse(wanted.values[modules.index("rodrigues")])
-    extra = re.fullmatch(r"f'rodrigues\[(\w+)\] @ \{source\}'", library)
-    assert extra is not None, library
+    assert base64.b64decode(ast.literal_eval(call.args[0])) == wheel.read_bytes()
+    wanted = ast.literal_eval(assigned["WANTED"])
+    modules = list(wanted)
+    extra = re.fullmatch(r"rodrigues\[(\w+)\]", wanted["rodrigues"])
+    assert extra is not None, wanted["rodrigues"]
     from importlib import metadata
 
     assert extra.group(1) in (metadata.metadata("rodrigues").get_all("Provides-Extra") or [])
+    from IPython.core.inputtransformer2 import TransformerManager
+
     # Every module the cells import is installed when missing (a reader has nothing else).
     available = {*modules, *sys.stdlib_module_names}
     imported = set()
@@ -370,3 +380,75 @@ def test_notebook_prints_what_the_page_prints(runs: dict[str, Run], chapter: str
             failures.append(f"{where}: the page shows\n{last.want}the notebook\n{shown}")
     assert position == len(examples), f"{chapter}: examples missing from the notebook"
     assert not failures, "\n\n".join(failures)
+
+
+# ---------------------------------------------------------------------------------------
+# A notebook that left the site: downloaded alone into an empty folder, opened in a Python
+# that has Jupyter's kernel and nothing else.
+
+#: The chapter whose notebook is run alone (the one a reader's report failed on).
+ALONE = "geometry"
+#: The fresh kernel installs numpy and mpmath with pip: allow for the downloads.
+ALONE_TIMEOUT = 600
+
+
+def test_notebook_alone_runs_in_a_fresh_environment(
+    folder: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import json
+    import shutil
+    import subprocess
+
+    import nbformat
+    from nbclient import NotebookClient
+    from nbformat.v4 import new_code_cell
+
+    from helpers import uv
+
+    venv = tmp_path / "venv"
+    # --seed: pip in the environment, as `python -m venv` gives it.
+    subprocess.run(
+        [uv(), "venv", "--quiet", "--seed", "--python", sys.executable, venv], check=True
+    )
+    python = venv / "bin" / "python"
+    ipykernel = "ipykernel"
+    subprocess.run([uv(), "pip", "install", "--quiet", "--python", python, ipykernel], check=True)
+    alone = tmp_path / "downloads"
+    alone.mkdir()
+    shutil.copy(folder / f"{ALONE}.ipynb", alone)
+    spec = tmp_path / "jupyter" / "kernels" / "fresh"
+    spec.mkdir(parents=True)
+    argv = [str(python), "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+    kernel = {"argv": argv, "display_name": "fresh", "language": "python"}
+    (spec / "kernel.json").write_text(json.dumps(kernel), encoding="utf-8")
+    monkeypatch.setenv("JUPYTER_PATH", str(spec.parent.parent))
+    monkeypatch.setenv("JUPYTER_PLATFORM_DIRS", "1")
+    # Nothing of this checkout may leak into the kernel.
+    monkeypatch.delenv("PYTHONPATH", raising=False)
+    monkeypatch.delenv("VIRTUAL_ENV", raising=False)
+
+    nb = nbformat.read(alone / f"{ALONE}.ipynb", as_version=4)
+    probe = "import numpy, rodrigues\nprint(rodrigues.__file__)\nprint(numpy.__file__)"
+    nb.cells.append(new_code_cell(probe))
+    client = NotebookClient(
+        nb,
+        kernel_name="fresh",
+        timeout=ALONE_TIMEOUT,
+        allow_errors=False,
+        resources={"metadata": {"path": str(alone)}},
+    )
+    # In a thread of its own, as above: the session's browser keeps a loop in this one.
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        pool.submit(lambda: asyncio.run(client.async_execute())).result()
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    from rodrigues import __version__
+
+    shown, error, _ = cell_output(code[0])
+    assert error is None, error
+    assert shown.endswith(f"rodrigues {__version__}\n"), shown
+    library, numpy = cell_output(code[-1])[0].split()
+    # Imported from the fresh environment, not from this checkout.
+    assert Path(library).is_relative_to(venv), library
+    assert Path(numpy).is_relative_to(venv), numpy
+    # Installing left nothing beside the notebook.
+    assert sorted(p.name for p in alone.iterdir()) == [f"{ALONE}.ipynb"]

@@ -145,10 +145,7 @@ def on_post_build(config: Any) -> None:
             log.warning("the wheel for the notebooks did not build: %s", error)
             return
         wheel_bytes = built.read_bytes()
-    wheel = notebooks.Wheel(
-        filename=built.name,
-        url=notebooks.Links(config["site_url"] or "").url(f"{notebooks.SITE_DIR}/{built.name}"),
-    )
+    wheel = notebooks.Wheel(filename=built.name, data=wheel_bytes)
     links = notebooks.Links(
         site_url=config["site_url"] or "",
         equations=STATE.equations,
