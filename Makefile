@@ -21,7 +21,7 @@ help:
 	@echo "make serve   build figures + site, serve with live reload at http://127.0.0.1:8000"
 	@echo "make test    install what the tests need and run the whole test suite"
 	@echo "make build   build the site into site/ (no server)"
-	@echo "make pdf     build the site as a book, site/rodrigues.pdf, and each chapter as site/NAME.pdf"
+	@echo "make pdf     build the site with its PDFs: the book site/rodrigues.pdf, each chapter site/NAME.pdf"
 	@echo "make weight  build the site, then measure what Chromium downloads for each page"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"
@@ -63,9 +63,10 @@ browser:
 test: env browser
 	$(RUN) pytest --cov --cov-report=term-missing:skip-covered
 
-# The book and one handout per chapter (NAME.pdf beside NAME.html), printed by Chromium.
-pdf: build browser
-	$(RUN) python -m rodrigues_site.print_pdf site
+# The site with its PDFs, as the release publishes it: the book and one handout per chapter
+# (NAME.pdf beside NAME.html), printed by Chromium and linked under each chapter's title.
+pdf: env browser
+	RODRIGUES_PDF=1 $(RUN) mkdocs build --strict
 
 # Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip.
 weight: build browser

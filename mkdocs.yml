@@ -145,6 +145,7 @@ hooks:
   - scripts/hooks/site_address.py
   - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
+  - scripts/hooks/pdfs.py
 
 extra_css:
   - stylesheets/extra.css
@@ -165,6 +166,9 @@ watch:
   - CHANGELOG.md
 
 extra:
+  # Print the book and the handouts into the site, linked under each chapter's title
+  # (RODRIGUES_PDF=1: `make pdf` and the release do; a plain build prints none).
+  pdf: !ENV [RODRIGUES_PDF, false]
   # Offline search's shim, served from the site (the offline plugin would load it remotely).
   polyfills:
     - assets/javascripts/iframe-worker-shim.js

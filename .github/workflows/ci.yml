@@ -123,9 +123,11 @@ jobs:
         env:
           # mkdocs.yml turns Material's version selector on when this is set.
           RODRIGUES_VERSION_PROVIDER: mike
-          # The published address, for site_url (`!ENV [RODRIGUES_SITE_URL, ...]` in
-          # mkdocs.yml): canonical links, the sitemap and instant navigation need it.
+          # The published addresses, for site_url and repo_url (`!ENV [RODRIGUES_SITE_URL, ...]`
+          # in mkdocs.yml): canonical links, the sitemap, instant navigation, the notebooks'
+          # and PDFs' links and the citations take them from there.
           RODRIGUES_SITE_URL: https://${{ github.repository_owner }}.github.io/${{ github.event.repository.name }}/
+          RODRIGUES_REPO_URL: ${{ github.server_url }}/${{ github.repository }}
           NO_MKDOCS_2_WARNING: "1"
         run: |
           git config user.name "github-actions[bot]"

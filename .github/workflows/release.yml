@@ -1,7 +1,8 @@
 # A version tag (v1.2.3, equal to src/rodrigues/_version.py) makes a release:
 #   1. `make test` on the tagged commit;
 #   2. the wheel and the sdist, checked by twine;
-#   3. the site built with mike into gh-pages as a frozen copy under /1.2.3/, with the alias
+#   3. the site built with mike into gh-pages as a frozen copy under /1.2.3/, with its PDFs
+#      (the book and each chapter's handout, linked under the chapters' titles), the alias
 #      `latest` moved to it and the site root redirecting to `latest`;
 #   4. a GitHub release carrying the wheel, the sdist and the CHANGELOG section;
 #   5. the wheel and the sdist published to the package index by trusted publishing
@@ -89,10 +90,10 @@ jobs:
           if-no-files-found: error
 
   docs:
-    name: Publish the versioned site
+    name: Publish the versioned site, with its PDFs
     needs: dist
     runs-on: ubuntu-24.04
-    timeout-minutes: 20
+    timeout-minutes: 40
     permissions:
       contents: write # push the gh-pages branch
     concurrency:
@@ -119,9 +120,13 @@ jobs:
         env:
           # mkdocs.yml turns Material's version selector on when this is set.
           RODRIGUES_VERSION_PROVIDER: mike
-          # The published address, for site_url (`!ENV [RODRIGUES_SITE_URL, ...]` in
-          # mkdocs.yml): canonical links, the sitemap and instant navigation need it.
+          # The published addresses, for site_url and repo_url (`!ENV [RODRIGUES_SITE_URL, ...]`
+          # in mkdocs.yml): canonical links, the sitemap, instant navigation, the notebooks'
+          # and PDFs' links and the citations take them from there.
           RODRIGUES_SITE_URL: https://${{ github.repository_owner }}.github.io/${{ github.event.repository.name }}/
+          RODRIGUES_REPO_URL: ${{ github.server_url }}/${{ github.repository }}
+          # The book and the handouts, printed by Chromium into the site (extra.pdf).
+          RODRIGUES_PDF: "1"
           NO_MKDOCS_2_WARNING: "1"
         run: |
           git config user.name "github-actions[bot]"

@@ -89,7 +89,8 @@ window.rodriguesPrint = (() => {
   }
 
   // Links to files of the site (other pages, figure downloads) become links to the same
-  // path under the site's address; links inside the document stay as they are.
+  // path under the site's address, or plain text when the site has none (a file: link would
+  // name the printing machine); links inside the document stay as they are.
   function absoluteLinks(root, siteRoot, address) {
     for (const link of root.querySelectorAll("a[href]")) {
       const raw = link.getAttribute("href");
@@ -99,8 +100,10 @@ window.rodriguesPrint = (() => {
       const here = url.href.split("#")[0] === document.baseURI.split("#")[0];
       if (here && url.hash) {
         link.setAttribute("href", url.hash);
-      } else if (url.href.startsWith(siteRoot)) {
+      } else if (address && url.href.startsWith(siteRoot)) {
         link.setAttribute("href", address + url.href.slice(siteRoot.length));
+      } else {
+        link.removeAttribute("href");
       }
     }
   }

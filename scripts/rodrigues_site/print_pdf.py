@@ -22,6 +22,11 @@ the pages' own scripts off):
 * page numbers in the footer, and the page's address there on a handout;
 * links to other pages of the site pointing at the site's address, not at a local file.
 
+The address is the site's public one, read from the pages' canonical links: a site built
+without one (``site_url`` unset) prints no address, on the cover or in the footers, and
+its links to other pages become plain text (a link to the printing machine's files, or a
+relative one, would be dead in a PDF that left the site).
+
 Chromium tags the PDF (a structure tree, for screen readers; ``/Lang`` from the page). Then
 pikepdf writes the outline (bookmarks: parts, chapters and their sections, each to its
 heading), the document information and XMP metadata (title, authors, subject with the
@@ -161,6 +166,32 @@ def chapters(site: Path) -> list[tuple[str, str]]:
     )
 
 
+@dataclass(frozen=True)
+class Document:
+    """A PDF published with the site: the built page it is printed from, and where it goes."""
+
+    page: str  # print_page.html, convergence.html
+    pdf: str  # rodrigues.pdf, convergence.pdf: a path in the site
+    link: str  # the link's text under a chapter's title
+    #: the chapter pages (paths in the site) under whose titles it is linked; None: all.
+    chapters: tuple[str, ...] | None
+
+
+def documents(site: Path) -> list[Document]:
+    """Every PDF published with the site, in printing order: the book, then each chapter's
+    handout beside its page (``NAME.pdf`` for ``NAME.html``).
+
+    This is the one list: ``make pdf`` and the release print what it holds, and the site links
+    each under the titles of the chapters it names. A PDF of another page (a problem sheet, a
+    book of solutions) joins by name, as a ``Document`` added here.
+    """
+    found = [Document(PRINT_PAGE, DEFAULT_NAME, "the whole book", None)]
+    for _, name in chapters(site):
+        found.append(Document(name, Path(name).with_suffix(".pdf").as_posix(), "this chapter",
+                              (name,)))  # fmt: skip
+    return found
+
+
 # ---------------------------------------------------------------------------------------
 # The cover
 
@@ -173,7 +204,7 @@ class Context:
     description: str
     author: str
     copyright: str
-    address: str
+    address: str | None  # the site's public address; None when the build has none
     version: str
     date: dt.date
     cff: dict[str, Any]
@@ -185,24 +216,25 @@ class Context:
         ]
         return ", ".join(n for n in names if n) or self.author
 
-    def cite(self, chapter: Entry | None, address: str) -> str:
+    def cite(self, chapter: Entry | None, address: str | None) -> str:
         """How to cite the book or one chapter of it, as the cite page writes it."""
         work = f"<em>{html.escape(self.cff['title'])}</em>, version {html.escape(self.version)}"
         part = ""
         if chapter is not None:
             part = f"“{html.escape(chapter.title)}”, chapter {html.escape(chapter.number)} of "
-        link = f'<a href="{html.escape(address)}">{html.escape(address)}</a>'
-        return f"{html.escape(self.authors())}, {part}{work}, {self.date.year}. {link}"
+        link = f' <a href="{html.escape(address)}">{html.escape(address)}</a>' if address else ""
+        return f"{html.escape(self.authors())}, {part}{work}, {self.date.year}.{link}"
 
 
-def cover_html(context: Context, chapter: Entry | None, address: str) -> str:
+def cover_html(context: Context, chapter: Entry | None, address: str | None) -> str:
     rows = [
         ("Version", html.escape(context.version)),
         ("Printed", context.date.isoformat()),
-        ("Address", f'<a href="{html.escape(address)}">{html.escape(address)}</a>'),
         ("How to cite", context.cite(chapter, address)),
         ("Licences", html.escape(context.copyright)),
     ]
+    if address:
+        rows.insert(2, ("Address", f'<a href="{html.escape(address)}">{html.escape(address)}</a>'))
     details = "".join(f"<dt>{k}</dt><dd>{v}</dd>" for k, v in rows)
     if chapter is not None:
         # A handout's title is the chapter's own heading, just above this.
@@ -344,7 +376,7 @@ class Printer:
     def _context(self, described: dict[str, str], name: str) -> Context:
         if self.context is None:
             canonical = described["canonical"]
-            if not canonical.endswith(name):
+            if canonical and not canonical.endswith(name):
                 msg = f"{name}: its canonical address {canonical!r} does not end with its name"
                 raise PrintError(msg)
             self.context = Context(
@@ -352,7 +384,7 @@ class Printer:
                 description=described["description"],
                 author=described["author"],
                 copyright=described["copyright"],
-                address=canonical[: -len(name)],
+                address=canonical[: -len(name)] or None,
                 version=version(),
                 date=print_date(),
                 cff=citation(),
@@ -367,7 +399,7 @@ class Printer:
         try:
             described = tab.evaluate("() => window.rodriguesPrint.describe()")
             context = self._context(described, name)
-            address = context.address + ("" if book else name)
+            address = None if context.address is None else context.address + ("" if book else name)
             chapter = (
                 None
                 if book
@@ -376,7 +408,12 @@ class Printer:
             title = (
                 context.site_name if chapter is None else f"{chapter.label} · {context.site_name}"
             )
-            footer = f"{context.site_name} · version {context.version}" if book else address
+            footer = (
+                address
+                if address and not book
+                else f"{context.site_name} · version {context.version}"
+                + ("" if book or chapter is None else f" · chapter {chapter.number}")
+            )
             options = {
                 "kind": "book" if book else "chapter",
                 "cover": cover_html(context, chapter, address),
@@ -398,7 +435,7 @@ class Printer:
         else:
             subject = (
                 f"Chapter {chapter.number} of {context.site_name}, version {context.version}: "
-                f"a handout printed from {address}."
+                + (f"a handout printed from {address}." if address else "a handout.")
             )
         meta = {
             "kind": "book" if book else "chapter",
@@ -441,7 +478,8 @@ def print_all(
     with_handouts: bool = True,
     browser: Any = None,
 ) -> list[Printed]:
-    """Print the book to ``output`` and every chapter to ``handouts/NAME.pdf``.
+    """Print the book to ``output`` and every other document of :func:`documents` to
+    ``handouts/PDF`` (each chapter to ``handouts/NAME.pdf``).
 
     ``output`` defaults to ``site/rodrigues.pdf`` and ``handouts`` to ``site``; ``browser``
     is a running Playwright Chromium to use instead of starting one. Raises
@@ -461,10 +499,12 @@ def print_all(
             return print_all(site, output, handouts, with_handouts=with_handouts, browser=own)
     printer = Printer(site, browser)
     try:
-        done = [printer.print(PRINT_PAGE, output)]
-        if with_handouts:
-            for _, name in chapters(site):
-                done.append(printer.print(name, handouts / Path(name).with_suffix(".pdf")))
+        done = []
+        for document in documents(site):
+            if document.page == PRINT_PAGE:
+                done.append(printer.print(PRINT_PAGE, output))
+            elif with_handouts:
+                done.append(printer.print(document.page, handouts / document.pdf))
     finally:
         printer.close()
     return done

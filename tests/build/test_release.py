@@ -166,6 +166,31 @@ def test_ci_runs_make_test_on_push_and_pull_request() -> None:
     ), "no job of ci.yml runs `make test` (the README's test command)"
 
 
+def test_release_publishes_the_pdfs_and_the_addresses_with_the_site() -> None:
+    """The step that deploys a release builds with its PDFs and with both public addresses,
+    the settings that mkdocs.yml reads (and a plain build leaves unset)."""
+    config = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    settings = {
+        "RODRIGUES_SITE_URL": r"^site_url: !ENV \[RODRIGUES_SITE_URL, null\]$",
+        "RODRIGUES_REPO_URL": r"^repo_url: !ENV \[RODRIGUES_REPO_URL, null\]$",
+        "RODRIGUES_PDF": r"^  pdf: !ENV \[RODRIGUES_PDF, false\]$",
+    }
+    for name, pattern in settings.items():
+        assert re.search(pattern, config, re.MULTILINE), f"mkdocs.yml does not read {name}"
+    workflow = load_workflow(WORKFLOWS / "release.yml")
+    steps = [
+        step
+        for job in jobs(workflow).values()
+        for step in job.get("steps", [])  # type: ignore[attr-defined]
+        if "mike deploy" in str(step.get("run", ""))
+    ]
+    assert len(steps) == 1, steps
+    env = steps[0].get("env", {})
+    assert env.get("RODRIGUES_PDF") == "1", env
+    assert str(env.get("RODRIGUES_SITE_URL", "")).startswith("https://"), env
+    assert "github.repository" in str(env.get("RODRIGUES_REPO_URL", "")), env
+
+
 def test_release_on_tag_publishes_site_and_distributions() -> None:
     workflow = load_workflow(WORKFLOWS / "release.yml")
     triggers = workflow["on"]

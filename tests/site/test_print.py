@@ -473,8 +473,14 @@ def test_handouts(handouts: dict[str, Pdf], chapters: list[Chapter]) -> None:
                 f"{where}: equation numbers on a line of their own {alone}, not at the right "
                 f"of the column {sorted(set(chapter.equations) - seen)}"
             )
-        if not chapter.address or not all(chapter.address in page for page in pdf.pages):
+        if chapter.address and not all(chapter.address in page for page in pdf.pages):
             problems.append(f"{where}: its address {chapter.address!r} is not on every page")
+        if not chapter.address and not all(
+            f"version {package_version()} · chapter {chapter.number}" in flat(page)
+            for page in pdf.pages[1:]
+        ):
+            # A site built without an address: the footer names the work instead.
+            problems.append(f"{where}: the work and chapter are not in every page's footer")
         if [o[0] for o in pdf.outline] != [f"{chapter.number} {chapter.title}"] or [
             c[0] for c in pdf.outline[0][2]
         ] != chapter.sections:
@@ -484,3 +490,70 @@ def test_handouts(handouts: dict[str, Pdf], chapters: list[Chapter]) -> None:
             if line is None or page is None or int(line[1]) != page + 1:
                 problems.append(f"{where}: {title!r} on page {page}, contents say {line}")
     assert not problems, "handouts:\n" + "\n".join(problems)
+
+
+def link_targets(path: Path) -> list[str]:
+    """The URI of every link annotation of a PDF."""
+    import pikepdf
+
+    found = []
+    with pikepdf.open(path) as pdf:
+        for page in pdf.pages:
+            for annot in page.obj.get("/Annots", []):
+                action = annot.get("/A")
+                if action is not None and "/URI" in action:
+                    found.append(str(action.URI))
+    return found
+
+
+def test_pdfs_link_only_to_public_addresses(book: Pdf, handouts: dict[str, Pdf]) -> None:
+    """No link leads to the printing machine (file:) or a local server: a site built
+    without an address prints its links to its own files as plain text."""
+    problems = []
+    links = 0
+    for pdf in [book, *handouts.values()]:
+        uris = link_targets(pdf.path)
+        links += len(uris)
+        problems += [
+            f"{pdf.path.name}: {uri}"
+            for uri in uris
+            if re.search(r"^file:|127\.0\.0\.1|localhost", uri, re.IGNORECASE)
+        ]
+        text = "".join(pdf.pages)
+        if re.search(r"127\.0\.0\.1|localhost|file:/", text, re.IGNORECASE):
+            problems.append(f"{pdf.path.name}: a local address in its text")
+    # The references' DOIs and the licence stay links: an empty list means a broken reader.
+    assert links > 0, "no link annotation read in any PDF"
+    assert not problems, "\n".join(problems[:20])
+
+
+def test_interactive_figures_print_their_static_caption(
+    site: Any, handouts: dict[str, Pdf], chapters: list[Chapter]
+) -> None:
+    """An interactive figure prints its note and the caption that describes it, not the
+    caption of the drawing that only a browser with JavaScript shows."""
+
+    def opening(span: Any) -> str:
+        # The caption's words up to its first formula or link (pdftotext spaces math apart).
+        words = "".join(c for c in span.children[:1] if isinstance(c, str))
+        return flat(words)[:40]
+
+    seen = 0
+    problems = []
+    for chapter in chapters:
+        for figure in site.page(chapter.name).article.find_all("figure"):
+            if "interactive-figure" not in figure.classes():
+                continue
+            seen += 1
+            static = figure.find_all("span", "ix-caption-static")
+            live = figure.find_all("span", "ix-caption-live")
+            if not static or not live:
+                problems.append(f"{chapter.name}#{figure.attrs.get('id')}: not two captions")
+                continue
+            printed = flat("".join(handouts[chapter.name].pages))
+            if opening(static[0]) not in printed:
+                problems.append(f"{chapter.name}: {opening(static[0])!r} is not printed")
+            if opening(live[0]) in printed:
+                problems.append(f"{chapter.name}: the on-screen caption is printed")
+    assert seen >= 2, "no interactive figure found"
+    assert not problems, "\n".join(problems)

@@ -1,0 +1,77 @@
+"""MkDocs hook: the PDFs published with the site, and the links to them under each title.
+
+One job. When the build is asked for PDFs (``extra.pdf`` in ``mkdocs.yml``, set by
+``RODRIGUES_PDF=1``: ``make pdf`` and the release workflow do), ``on_post_build`` prints
+every document of :func:`rodrigues_site.print_pdf.documents` (the book, each chapter's
+handout, and any PDF added there) into the site, in headless Chromium, once everything else
+has been written, the print page included; then links each one under the title of the
+chapters it names, beside the chapter's notebook. A plain build prints nothing and links
+nothing, so no page links a PDF that is not there.
+
+A failed print is a warning, so that ``mkdocs build --strict`` fails on it.
+"""
+
+from __future__ import annotations
+
+import logging
+import posixpath
+import re
+from pathlib import Path
+from typing import Any
+
+from mkdocs.plugins import event_priority
+
+from rodrigues_site import print_pdf
+
+log = logging.getLogger("mkdocs.plugins.rodrigues.pdfs")
+
+#: Where the links go: after the notebook's line under the title, else after the title.
+NOTEBOOK_LINE_RE = re.compile(r'<p class="chapter-notebook">.*?</p>', re.DOTALL)
+H1_END_RE = re.compile(r"</h1>")
+
+
+def links_line(page: str, documents: list[print_pdf.Document]) -> str:
+    """The line of links to ``documents`` on ``page`` (a path in the site)."""
+    links = [
+        f'<a href="{posixpath.relpath(d.pdf, posixpath.dirname(page) or ".")}" download>'
+        f"{d.link} (PDF)</a>"
+        for d in documents
+    ]
+    return f'<p class="chapter-pdf">Print: {" · ".join(links)}</p>'
+
+
+def link_documents(site: Path, documents: list[print_pdf.Document]) -> int:
+    """Put the links under the title of every chapter page; returns how many pages got them."""
+    pages = [name for _, name in print_pdf.chapters(site)]
+    count = 0
+    for page in pages:
+        mine = [d for d in documents if d.chapters is None or page in d.chapters]
+        if not mine:
+            continue
+        path = site / page
+        text = path.read_text(encoding="utf-8")
+        found = NOTEBOOK_LINE_RE.search(text) or H1_END_RE.search(text)
+        if found is None:
+            log.warning("%s: no <h1> to put the PDFs' links under", page)
+            continue
+        text = text[: found.end()] + links_line(page, mine) + text[found.end() :]
+        path.write_text(text, encoding="utf-8")
+        count += 1
+    return count
+
+
+# After every other post-build step, print-site's print page and its mending included.
+@event_priority(-200)
+def on_post_build(config: Any) -> None:
+    if str(config["extra"].get("pdf")).lower() in ("", "0", "false", "no", "none"):
+        return
+    site = Path(config["site_dir"])
+    try:
+        printed = print_pdf.print_all(site)
+    except print_pdf.PrintError as error:
+        log.warning("the PDFs were not printed: %s", error)
+        return
+    documents = print_pdf.documents(site)
+    pages = link_documents(site, documents)
+    seconds = sum(p.seconds for p in printed)
+    log.info("pdfs: %d printed in %.0f s, linked from %d pages", len(printed), seconds, pages)
