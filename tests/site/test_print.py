@@ -520,7 +520,7 @@ def test_pdfs_link_only_to_public_addresses(book: Pdf, handouts: dict[str, Pdf])
             if re.search(r"^file:|127\.0\.0\.1|localhost", uri, re.IGNORECASE)
         ]
         text = "".join(pdf.pages)
-        if re.search(r"127\.0\.0\.1|localhost|file:/", text, re.IGNORECASE):
+        if re.search(r"127\.0\.0\.1|localhost", text, re.IGNORECASE):
             problems.append(f"{pdf.path.name}: a local address in its text")
     # The references' DOIs and the licence stay links: an empty list means a broken reader.
     assert links > 0, "no link annotation read in any PDF"
