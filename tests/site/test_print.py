@@ -536,7 +536,7 @@ def test_interactive_figures_print_their_static_caption(
     def opening(span: Any) -> str:
         # The caption's words up to its first formula or link (pdftotext spaces math apart).
         words = "".join(c for c in span.children[:1] if isinstance(c, str))
-        return flat(words)[:40]
+        return flat(words)
 
     seen = 0
     problems = []
