@@ -4,12 +4,11 @@ site_description: >-
   matrix, with the convergence and floating-point behaviour of the series measured by a small
   exact Python library.
 site_author: The rodrigues authors
-# The public addresses of the site and of its repository: the one setting of each, read by
-# every page, notebook, PDF and citation. Unset (a plain build), whatever depends on them is
-# left out. Instant navigation needs site_url to match the serving origin: `make serve` sets
-# it to its local address for serving only.
+# The public address of the site: the one setting, read by every page, notebook, PDF and
+# citation (the repository's is extra.repository). Unset (a plain build), whatever depends on
+# it is left out. Instant navigation needs site_url to match the serving origin: `make serve`
+# sets it to its local address for serving only.
 site_url: !ENV [RODRIGUES_SITE_URL, null]
-repo_url: !ENV [RODRIGUES_REPO_URL, null]
 copyright: >-
   Text and figures CC BY 4.0, code MIT &middot; The rodrigues authors
 # The URLs are part of every citation: page.html#eq-label. They stay this way for good.
@@ -166,6 +165,9 @@ watch:
   - CHANGELOG.md
 
 extra:
+  # The repository's public address, the one setting of it (not MkDocs' repo_url: with it,
+  # Material's header would fetch the repository's stars from the host's API on every page).
+  repository: !ENV [RODRIGUES_REPO_URL, null]
   # Print the book and the handouts into the site, linked under each chapter's title
   # (RODRIGUES_PDF=1: `make pdf` and the release do; a plain build prints none).
   pdf: !ENV [RODRIGUES_PDF, false]

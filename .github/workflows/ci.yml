@@ -123,7 +123,7 @@ jobs:
         env:
           # mkdocs.yml turns Material's version selector on when this is set.
           RODRIGUES_VERSION_PROVIDER: mike
-          # The published addresses, for site_url and repo_url (`!ENV [RODRIGUES_SITE_URL, ...]`
+          # The published addresses, for site_url and extra.repository (`!ENV [RODRIGUES_SITE_URL, ...]`
           # in mkdocs.yml): canonical links, the sitemap, instant navigation, the notebooks'
           # and PDFs' links and the citations take them from there.
           RODRIGUES_SITE_URL: https://${{ github.repository_owner }}.github.io/${{ github.event.repository.name }}/

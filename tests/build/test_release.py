@@ -172,7 +172,7 @@ def test_release_publishes_the_pdfs_and_the_addresses_with_the_site() -> None:
     config = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
     settings = {
         "RODRIGUES_SITE_URL": r"^site_url: !ENV \[RODRIGUES_SITE_URL, null\]$",
-        "RODRIGUES_REPO_URL": r"^repo_url: !ENV \[RODRIGUES_REPO_URL, null\]$",
+        "RODRIGUES_REPO_URL": r"^  repository: !ENV \[RODRIGUES_REPO_URL, null\]$",
         "RODRIGUES_PDF": r"^  pdf: !ENV \[RODRIGUES_PDF, false\]$",
     }
     for name, pattern in settings.items():

@@ -95,7 +95,9 @@ def test_a_plain_build_leaves_out_what_needs_an_address(tmp_path: Path) -> None:
 
 def test_a_release_build_fills_in_its_settings(tmp_path: Path) -> None:
     env = {"MIKE_DOCS_VERSION": "0.1.0"}
-    config = CONFIG.format(hook=HOOK.as_posix()) + f"site_url: {SITE}\nrepo_url: {REPO}\n"
+    config = (
+        CONFIG.format(hook=HOOK.as_posix()) + f"site_url: {SITE}\nextra:\n  repository: {REPO}\n"
+    )
     built = build_site(tmp_path, config, PAGES, env=env)
     assert built.returncode == 0, built.log
     shown = text(built)

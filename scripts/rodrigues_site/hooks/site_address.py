@@ -1,8 +1,8 @@
 r"""MkDocs hook: what the site says about where it lives, taken from the build's settings.
 
-One job. The site's public address (``site_url``) and its repository's (``repo_url``) are
-each one setting of ``mkdocs.yml`` (read there from ``RODRIGUES_SITE_URL`` and
-``RODRIGUES_REPO_URL``); a versioned deploy is a build by mike (``MIKE_DOCS_VERSION`` names
+One job. The site's public address (``site_url``) and its repository's
+(``extra.repository``) are each one setting of ``mkdocs.yml`` (read there from
+``RODRIGUES_SITE_URL`` and ``RODRIGUES_REPO_URL``); a versioned deploy is a build by mike (``MIKE_DOCS_VERSION`` names
 its folder). A plain build has none of them, and then what depends on them is left out:
 
 * ``on_page_markdown``: a block ``<div markdown data-needs="NAME">`` of a page is kept only
@@ -48,8 +48,8 @@ def settings(config: Any) -> dict[str, str]:
     found = {}
     if config.get("site_url"):
         found["site-url"] = str(config["site_url"])
-    if config.get("repo_url"):
-        found["repository"] = str(config["repo_url"]).rstrip("/")
+    if config["extra"].get("repository"):
+        found["repository"] = str(config["extra"]["repository"]).rstrip("/")
     version = os.environ.get("MIKE_DOCS_VERSION")
     if version:
         found["versions"] = version
