@@ -31,11 +31,12 @@ H1_END_RE = re.compile(r"</h1>")
 
 
 def links_line(page: str, documents: list[print_pdf.Document]) -> str:
-    """The line of links to ``documents`` on ``page`` (a path in the site)."""
+    """The line of links to ``documents`` on ``page`` (a path in the site), the page's own
+    first and those of every chapter (the book) last."""
     links = [
         f'<a href="{posixpath.relpath(d.pdf, posixpath.dirname(page) or ".")}" download>'
         f"{d.link} (PDF)</a>"
-        for d in documents
+        for d in sorted(documents, key=lambda d: d.chapters is None)
     ]
     return f'<p class="chapter-pdf">Print: {" · ".join(links)}</p>'
 
