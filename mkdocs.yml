@@ -4,8 +4,11 @@ site_description: >-
   matrix, with the convergence and floating-point behaviour of the series measured by a small
   exact Python library.
 site_author: The rodrigues authors
-# Instant navigation needs site_url to match the serving origin (port included).
-site_url: !ENV [RODRIGUES_SITE_URL, "http://127.0.0.1:8000/"]
+# The public address of the site: the one setting, read by every page, notebook, PDF and
+# citation (the repository's is extra.repository). Unset (a plain build), whatever depends on
+# it is left out. Instant navigation needs site_url to match the serving origin: `make serve`
+# sets it to its local address for serving only.
+site_url: !ENV [RODRIGUES_SITE_URL, null]
 copyright: >-
   Text and figures CC BY 4.0, code MIT &middot; The rodrigues authors
 # The URLs are part of every citation: page.html#eq-label. They stay this way for good.
@@ -142,9 +145,11 @@ hooks:
   - scripts/hooks/slides.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
+  - scripts/hooks/site_address.py
   - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
   - scripts/hooks/citations.py
+  - scripts/hooks/pdfs.py
 
 extra_css:
   - stylesheets/extra.css
@@ -165,6 +170,12 @@ watch:
   - CHANGELOG.md
 
 extra:
+  # The repository's public address, the one setting of it (not MkDocs' repo_url: with it,
+  # Material's header would fetch the repository's stars from the host's API on every page).
+  repository: !ENV [RODRIGUES_REPO_URL, null]
+  # Print the book and the handouts into the site, linked under each chapter's title
+  # (RODRIGUES_PDF=1: `make pdf` and the release do; a plain build prints none).
+  pdf: !ENV [RODRIGUES_PDF, false]
   # Offline search's shim, served from the site (the offline plugin would load it remotely).
   polyfills:
     - assets/javascripts/iframe-worker-shim.js

@@ -134,3 +134,12 @@ def shingles(text: str, size: int = 6) -> set[tuple[str, ...]]:
     """Every run of ``size`` consecutive words of ``text``."""
     found = words(text)
     return {tuple(found[i : i + size]) for i in range(len(found) - size + 1)}
+
+
+def uv() -> str:
+    """The uv that runs this session: `uv run` exports it as UV; else PATH or .tools/."""
+    root = Path(__file__).resolve().parents[1]
+    for candidate in (os.environ.get("UV"), shutil.which("uv"), root / ".tools/bin/uv"):
+        if candidate and Path(candidate).is_file():
+            return str(candidate)
+    pytest.fail("uv not found (neither $UV, nor on PATH, nor .tools/bin/uv): run `make env`")

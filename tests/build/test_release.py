@@ -22,7 +22,6 @@ import email.message
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tarfile
@@ -36,7 +35,7 @@ import pytest
 import tomllib
 import yaml
 
-from helpers import BIN, tool
+from helpers import BIN, tool, uv
 
 ROOT = Path(__file__).resolve().parents[2]
 WORKFLOWS = ROOT / ".github" / "workflows"
@@ -44,14 +43,6 @@ PACKAGE = ROOT / "src" / "rodrigues"
 
 # `uses: owner/repo[/path]@<40 hex digits>` (local actions `./...` need no pin).
 PINNED_RE = re.compile(r"^[\w.-]+/[\w.-]+(/[\w./-]+)?@[0-9a-f]{40}$")
-
-
-def uv() -> str:
-    """The uv that runs this session: `uv run` exports it as UV; else PATH or .tools/."""
-    for candidate in (os.environ.get("UV"), shutil.which("uv"), ROOT / ".tools/bin/uv"):
-        if candidate and Path(candidate).is_file():
-            return str(candidate)
-    pytest.fail("uv not found (neither $UV, nor on PATH, nor .tools/bin/uv): run `make env`")
 
 
 def run(args: list[str | Path], cwd: Path = ROOT, env: dict[str, str] | None = None) -> str:
@@ -173,6 +164,31 @@ def test_ci_runs_make_test_on_push_and_pull_request() -> None:
     assert any(
         re.search(r"^make test$", steps_text(job), re.MULTILINE) for job in jobs(workflow).values()
     ), "no job of ci.yml runs `make test` (the README's test command)"
+
+
+def test_release_publishes_the_pdfs_and_the_addresses_with_the_site() -> None:
+    """The step that deploys a release builds with its PDFs and with both public addresses,
+    the settings that mkdocs.yml reads (and a plain build leaves unset)."""
+    config = (ROOT / "mkdocs.yml").read_text(encoding="utf-8")
+    settings = {
+        "RODRIGUES_SITE_URL": r"^site_url: !ENV \[RODRIGUES_SITE_URL, null\]$",
+        "RODRIGUES_REPO_URL": r"^  repository: !ENV \[RODRIGUES_REPO_URL, null\]$",
+        "RODRIGUES_PDF": r"^  pdf: !ENV \[RODRIGUES_PDF, false\]$",
+    }
+    for name, pattern in settings.items():
+        assert re.search(pattern, config, re.MULTILINE), f"mkdocs.yml does not read {name}"
+    workflow = load_workflow(WORKFLOWS / "release.yml")
+    steps = [
+        step
+        for job in jobs(workflow).values()
+        for step in job.get("steps", [])  # type: ignore[attr-defined]
+        if "mike deploy" in str(step.get("run", ""))
+    ]
+    assert len(steps) == 1, steps
+    env = steps[0].get("env", {})
+    assert env.get("RODRIGUES_PDF") == "1", env
+    assert str(env.get("RODRIGUES_SITE_URL", "")).startswith("https://"), env
+    assert "github.repository" in str(env.get("RODRIGUES_REPO_URL", "")), env
 
 
 def test_release_on_tag_publishes_site_and_distributions() -> None:

@@ -146,10 +146,7 @@ def on_post_build(config: Any) -> None:
             log.warning("the wheel for the notebooks did not build: %s", error)
             return
         wheel_bytes = built.read_bytes()
-    wheel = notebooks.Wheel(
-        filename=built.name,
-        url=notebooks.Links(config["site_url"] or "").url(f"{notebooks.SITE_DIR}/{built.name}"),
-    )
+    wheel = notebooks.Wheel(filename=built.name, data=wheel_bytes)
     # The exercises' numbers and solutions books, as the exercises hook gave them.
     numbered = exercises.STATE.exercises
     books = exercises.STATE.books
