@@ -346,7 +346,7 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
         if found is None:
             return "the exercise"
         number, _, page = found
-        return f"[Exercise {number}]({links.url(page, m['label'])})"
+        return linked(f"Exercise {number}", links.url(page, m["label"]))
 
     def autoref(m: re.Match[str]) -> str:
         page = links.api.get(m["id"])
@@ -553,7 +553,8 @@ def notebook(chapter: Chapter, links: Links, wheel: Wheel) -> nbformat.NotebookN
         number, difficulty, page = links.exercises[label]
         rest = EXERCISE_WORD_RE.sub("", all_blocks[index].text, count=1)
         title = prose(f"Exercise {number}{rest}, difficulty {difficulty}", chapter, links, table)
-        parts = [f"{'#' * all_blocks[index].level} {title}"]
+        # The label as the heading's anchor: the notebook's own, with or without a site.
+        parts = [f'{"#" * all_blocks[index].level} <a id="{label}"></a>{title}']
         hint: list[str] = []
         book = links.solutions.get(label)
         after = index + 1
@@ -569,10 +570,12 @@ def notebook(chapter: Chapter, links: Links, wheel: Wheel) -> nbformat.NotebookN
         if hint:
             body = "\n\n".join(hint)
             parts.append(f"<details><summary>{HINT}</summary>\n\n{body}\n\n</details>")
-        site = [f"[This exercise on the site]({links.url(page, label)})"]
-        if book is not None:
-            site.append(f"[its solution]({links.url(book, label)})")
-        parts.append(" · ".join(site))
+        exercise_url, solution_url = links.url(page, label), links.url(book or page, label)
+        site = [f"[This exercise on the site]({exercise_url})"] if exercise_url else []
+        if book is not None and solution_url:
+            site.append(f"[its solution]({solution_url})")
+        if site:
+            parts.append(" · ".join(site))
         out = [new_markdown_cell("\n\n".join(parts))]
         check = next((c for c in CHECKS if c.label == label), None)
         if check is None or book is None:

@@ -470,9 +470,7 @@ def self_check_labels(nb: Any) -> list[tuple[int, str]]:
     out, label = [], None
     for index, cell in enumerate(nb.cells):
         if cell.cell_type == "markdown":
-            found = re.search(
-                r"\[This exercise on the site\]\([^)#]*#(ex-[a-z0-9-]+)\)", cell.source
-            )
+            found = re.search(r'^#+ <a id="(ex-[a-z0-9-]+)"></a>', cell.source)
             label = found.group(1) if found else label
         elif "answer = ..." in cell.source and SELF_CHECK in cell.metadata.get("tags", []):
             assert label is not None, cell.source
@@ -492,7 +490,8 @@ def test_exercises_notebook_numbers_each_exercise_and_runs_no_solution(
         text = " ".join(heading.text().split())
         title = re.match(rf"Exercise {re.escape(number)} (\(.*\)) [●○]", text)
         assert title is not None, text
-        wanted = f"### Exercise {number} {title.group(1)}, difficulty {level}"
+        label = heading.attrs["id"]
+        wanted = f'### <a id="{label}"></a>Exercise {number} {title.group(1)}, difficulty {level}'
         assert any(cell.startswith(wanted) for cell in markdown), wanted
     # The difficulty legend comes with the sentence that announces it.
     legend = next(c for c in markdown if "Each exercise carries one of three levels" in c)
