@@ -33,7 +33,9 @@
     return Math.min(hi, Math.max(lo, x));
   }
 
-  // A labelled range input with a number field beside it, both setting one value.
+  // A labelled range input with a number field beside it, both setting one value. A number
+  // field left empty or holding no number goes back to the last value, and a value out of
+  // range is brought into it; either way the note under the field says so (aria-live).
   // spec: {id, label, unit, min, max, step, integer, value, onChange}
   function numberControl(parent, spec) {
     const row = element("div", { class: "ix-control" }, parent);
@@ -54,12 +56,20 @@
         step: spec.integer ? "1" : "any",
         inputmode: spec.integer ? "numeric" : "decimal",
         "aria-label": `${spec.label}, exact value${spec.unit ? ` in ${spec.unit}` : ""}`,
+        "aria-describedby": `${spec.id}-note`,
       },
       row
     );
     if (spec.unit) {
       element("span", { class: "ix-unit", "aria-hidden": "true", text: spec.unit }, row);
     }
+    const note = element(
+      "p",
+      { class: "ix-note", id: `${spec.id}-note`, "aria-live": "polite" },
+      row
+    );
+    const unit = spec.unit ? (spec.unit.length > 1 ? ` ${spec.unit}` : spec.unit) : "";
+    const shown = (x) => `${String(x).replace("-", "\u2212")}${unit}`;
     const control = {
       value: spec.value,
       set(value) {
@@ -68,12 +78,7 @@
         number.value = String(value);
       },
     };
-    function accept(text, source) {
-      let value = spec.integer ? parseInt(text, 10) : Number(text);
-      if (text === "" || !Number.isFinite(value)) {
-        return;
-      }
-      value = clamp(value, Number(spec.min), Number(spec.max));
+    function accept(value, source) {
       control.value = value;
       if (source !== range) {
         range.value = String(value);
@@ -83,13 +88,39 @@
       }
       spec.onChange(value);
     }
-    range.addEventListener("input", () => accept(range.value, range));
+    range.addEventListener("input", () => {
+      note.textContent = "";
+      accept(Number(range.value), range);
+    });
     number.addEventListener("input", () => {
-      if (number.validity.valid) {
-        accept(number.value, number);
+      if (number.validity.valid && number.value !== "") {
+        note.textContent = "";
+        accept(spec.integer ? parseInt(number.value, 10) : Number(number.value), number);
       }
     });
-    number.addEventListener("change", () => accept(number.value, null));
+    // The entry is finished (Enter, or the field left): now an unusable one is answered.
+    number.addEventListener("change", () => {
+      const text = number.value.trim();
+      const typed = Number(text);
+      if (number.validity.badInput || text === "" || !Number.isFinite(typed)) {
+        const why = text === "" && !number.validity.badInput ? "was left empty" : "needs a number";
+        number.value = String(control.value);
+        note.textContent = `${spec.label} ${why}: it stays at ${shown(control.value)}.`;
+        return;
+      }
+      let value = clamp(typed, Number(spec.min), Number(spec.max));
+      if (spec.integer) {
+        value = Math.round(value);
+      }
+      if (value !== typed) {
+        const range = `${shown(spec.min)} to ${shown(spec.max)}`;
+        const kind = spec.integer ? "whole numbers from" : "values from";
+        note.textContent = `${spec.label} takes ${kind} ${range}: set to ${shown(value)}.`;
+      } else {
+        note.textContent = "";
+      }
+      accept(value, null);
+    });
     control.set(spec.value);
     return control;
   }
@@ -119,12 +150,15 @@
     return parts.length === count && parts.every(Number.isFinite) ? parts : null;
   }
 
-  function addressOf(values) {
+  // The address of a view: the page, the state as query values, and the figure's anchor
+  // (`hash`), so that the link opens the page at the figure rather than at its top.
+  function addressOf(values, hash) {
     const params = readQuery();
     for (const [key, value] of Object.entries(values)) {
       params.set(key, value);
     }
-    const url = `${window.location.pathname}?${params.toString()}${window.location.hash}`;
+    const anchor = hash === undefined ? window.location.hash : hash;
+    const url = `${window.location.pathname}?${params.toString()}${anchor}`;
     return new URL(url, window.location.href).href;
   }
 
@@ -132,8 +166,8 @@
   // Chromium ignores it beyond 200 calls in 10 s, which a drag would reach.
   let pending = null;
   let pendingWrite = null;
-  function writeQuery(values) {
-    const url = addressOf(values);
+  function writeQuery(values, hash) {
+    const url = addressOf(values, hash);
     const path = window.location.pathname;
     window.clearTimeout(pending);
     pendingWrite = () => {
@@ -248,9 +282,12 @@
     return `url(#${id})`;
   }
 
-  // The frame every figure fills: a body before the caption with `controls` and `panels`.
-  // finish() then adds the key of the colours, the readout, the link to this view and the
-  // status line, and draws. spec: {key: [[class, html]], readout: [[name, html]],
+  // The frame every figure fills: a body before the caption with the `panels` of the drawing
+  // and the readout (the view), then the `controls`, the key, the link and the status line
+  // (interactive.css lays them out: side by side when there is room, and on a narrow screen
+  // with the view or the controls kept on screen while a control moves).
+  // finish() adds the key of the colours, the readout, the link to this view and the status
+  // line, and draws. spec: {key: [[class, html]], readout: [[name, html]],
   // query: () => the state as query values, draw: (out) => {data, announce}}, where `out`
   // holds the readout's dd of each name, `data` the figure's data- attributes (which the
   // site tests read) and `announce` what a change by the reader says.
@@ -259,26 +296,28 @@
     figure.insertBefore(body, figure.querySelector("figcaption"));
     const status = element("p", { class: "ix-status", role: "status", "aria-live": "polite" });
     const announce = announcer(status);
+    const view = element("div", { class: "ix-view" }, body);
+    const panels = element("div", { class: "ix-panels" }, view);
     const controls = element("div", { class: "ix-controls" }, body);
-    const panels = element("div", { class: "ix-panels" }, body);
     let update = null;
     let touched = false; // the address is the reader's only once the reader changed the view
+    const anchor = figure.id ? `#${figure.id}` : undefined;
 
     function finish(spec) {
-      const key = element("ul", { class: "ix-key", "aria-hidden": "true" }, body);
-      for (const [cls, html] of spec.key) {
-        const item = element("li", {}, key);
-        element("span", { class: `ix-swatch ${cls}` }, item);
-        element("span", {}, item).innerHTML = html;
-      }
-      const readout = element("dl", { class: "ix-readout" }, body);
+      const readout = element("dl", { class: "ix-readout" }, view);
       const out = {};
       for (const [name, html] of spec.readout) {
         const row = element("div", {}, readout);
         element("dt", {}, row).innerHTML = html;
         out[name] = element("dd", {}, row);
       }
-      const link = linkControls(body, announce, () => addressOf(spec.query()));
+      const key = element("ul", { class: "ix-key", "aria-hidden": "true" }, body);
+      for (const [cls, html] of spec.key) {
+        const item = element("li", {}, key);
+        element("span", { class: `ix-swatch ${cls}` }, item);
+        element("span", {}, item).innerHTML = html;
+      }
+      const link = linkControls(body, announce, () => addressOf(spec.query(), anchor));
       body.appendChild(status);
       update = (fromControl) => {
         const shown = spec.draw(out);
@@ -286,7 +325,7 @@
           figure.setAttribute(name, value);
         }
         if (fromControl && touched) {
-          link.update(writeQuery(spec.query()));
+          link.update(writeQuery(spec.query(), anchor));
           announce(shown.announce);
         }
       };
@@ -304,6 +343,17 @@
     }
 
     return { controls, panels, finish, changed };
+  }
+
+  // A text of a drawing shrunk, if need be, to `width` user units (measured as drawn), so that
+  // a long value cannot run past the edge of its panel.
+  function fitText(node, width) {
+    node.style.fontSize = "";
+    const drawn = node.getBBox().width;
+    if (drawn > width) {
+      const size = parseFloat(window.getComputedStyle(node).fontSize);
+      node.style.fontSize = `${((size * width) / drawn).toFixed(2)}px`;
+    }
   }
 
   // A number in the figures' readouts: four significant digits, exponent when far from 1.
@@ -355,6 +405,7 @@
     frame,
     svgPanel,
     framedBox,
+    fitText,
     numberControl,
     checkbox,
     readQuery,

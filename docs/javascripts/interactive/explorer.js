@@ -245,6 +245,7 @@
         end.setAttribute("cy", py(ey));
         noteN.textContent = String(state.N);
         noteFrame.textContent = `\u2003frame \u00b1${ix.format(half)}`;
+        ix.fitText(note, W - 8);
       },
     };
   }

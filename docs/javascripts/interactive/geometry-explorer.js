@@ -183,6 +183,7 @@
     const show = (a) => `(${a.map((c) => (Math.abs(c) < 5e-5 ? 0 : c).toFixed(4)).join(", ")})`;
     view.finish({
       key: [
+        ["ix-k-n", "n, the axis"],
         ["ix-k-v", "v"],
         ["ix-k-along", "v<sub>\u2225</sub> along n"],
         ["ix-k-across", "v<sub>\u22a5</sub> across n"],
@@ -241,8 +242,11 @@
       viewEl.set(state.viewEl);
     });
     drawing.svg.addEventListener("pointerdown", (event) => {
+      // a drag turns the view: it starts no text selection, here or anywhere it passes
+      event.preventDefault();
       drag = { x: event.clientX, y: event.clientY, az: state.viewAz, el: state.viewEl };
       drawing.svg.setPointerCapture(event.pointerId);
+      document.documentElement.classList.add("ix-dragging");
     });
     drawing.svg.addEventListener("pointermove", (event) => {
       if (drag) {
@@ -254,9 +258,117 @@
     });
     const stop = () => {
       drag = null;
+      document.documentElement.classList.remove("ix-dragging");
     };
     drawing.svg.addEventListener("pointerup", stop);
     drawing.svg.addEventListener("pointercancel", stop);
+  }
+
+  // Where the labels go. Each label is tried at points around its arrow's tip (then further
+  // down the shaft, then further out) and takes the cheapest spot that stays inside the panel
+  // and clear of the labels placed before it and of every arrow it does not name; the
+  // projected arrows change with every view, so this runs on every frame.
+  const PAD = 2.5; // half an arrow's stroke and a little air, in user units
+  const RINGS = [3, 9, 17, 28, 42];
+  const DIRECTIONS = 16;
+
+  function boxHitsSegment(box, [[x1, y1], [x2, y2]]) {
+    // Liang-Barsky: clip the segment to the box; it hits if anything is left
+    let t0 = 0;
+    let t1 = 1;
+    const dx = x2 - x1;
+    const dy = y2 - y1;
+    const sides = [
+      [-dx, x1 - box.x0],
+      [dx, box.x1 - x1],
+      [-dy, y1 - box.y0],
+      [dy, box.y1 - y1],
+    ];
+    for (const [p, q] of sides) {
+      if (p === 0) {
+        if (q < 0) {
+          return false;
+        }
+      } else {
+        const t = q / p;
+        if (p < 0) {
+          t0 = Math.max(t0, t);
+        } else {
+          t1 = Math.min(t1, t);
+        }
+        if (t0 > t1) {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  const boxesMeet = (a, b) => a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+  const grow = (b, d) => ({ x0: b.x0 - d, y0: b.y0 - d, x1: b.x1 + d, y1: b.y1 + d });
+
+  // labels: [{node, names, anchors: [[x, y, cost]], dir: [ux, uy]}] in the order they are
+  // placed; arrows: {name: segments}; lines: segments best kept clear (axes, circle).
+  function placeLabels(labels, arrows, lines) {
+    const placed = [];
+    for (const label of labels) {
+      // the box of the text drawn at (0, 0): its size, and its offset from the text's origin
+      label.node.setAttribute("x", "0");
+      label.node.setAttribute("y", "0");
+      const size = label.node.getBBox();
+      const w = size.width;
+      const h = size.height;
+      let best = null;
+      for (const [ax, ay, anchorCost] of label.anchors) {
+        RINGS.forEach((gap, ring) => {
+          for (let k = 0; k < DIRECTIONS; k++) {
+            const t = (2 * Math.PI * k) / DIRECTIONS;
+            const c = Math.cos(t);
+            const s = Math.sin(t);
+            const reach = gap + PAD + (Math.abs(c) * w) / 2 + (Math.abs(s) * h) / 2;
+            const cx = ax + c * reach;
+            const cy = ay + s * reach;
+            const box = { x0: cx - w / 2, y0: cy - h / 2, x1: cx + w / 2, y1: cy + h / 2 };
+            let hard = 0;
+            if (box.x0 < 1 || box.y0 < 1 || box.x1 > W - 1 || box.y1 > H - 1) {
+              hard += 1;
+            }
+            const padded = grow(box, PAD);
+            for (const other of placed) {
+              if (boxesMeet(padded, other)) {
+                hard += 1;
+              }
+            }
+            let cost = anchorCost + ring * 3 + (1 - (c * label.dir[0] + s * label.dir[1]));
+            for (const [name, segments] of Object.entries(arrows)) {
+              for (const segment of segments) {
+                if (boxHitsSegment(padded, segment)) {
+                  if (name === label.names) {
+                    cost += 6;
+                  } else {
+                    hard += 1;
+                  }
+                }
+              }
+            }
+            for (const segment of lines) {
+              if (boxHitsSegment(box, segment)) {
+                cost += 0.5;
+              }
+            }
+            if (!best || hard < best.hard || (hard === best.hard && cost < best.cost)) {
+              best = { hard, cost, box };
+            }
+          }
+        });
+      }
+      if (!best) {
+        continue;
+      }
+      label.node.setAttribute("x", (best.box.x0 - size.x).toFixed(1));
+      label.node.setAttribute("y", (best.box.y0 - size.y).toFixed(1));
+      placed.push(best.box);
+    }
   }
 
   function geometryPanel(parent) {
@@ -275,15 +387,9 @@
     const item = (layer, tag, cls) => ix.svgElement(tag, { class: cls }, layers[layer]);
     const frame = item("frame", "path", "ix-grid");
     const axisLine = item("frame", "path", "ix-axisline");
-    const frameLabels = ["x", "y", "z"].map((t) => {
-      const node = item("frame", "text", "ix-text ix-tick");
-      node.textContent = t;
-      return node;
-    });
     const orbit = item("orbit", "path", "ix-orbit");
     const arc = item("orbit", "path", "ix-arc");
-    const arrows = {};
-    for (const [name, layer] of [
+    const ARROWS = [
       ["along", "parts"],
       ["across", "parts"],
       ["nxv", "parts"],
@@ -293,20 +399,32 @@
       ["n", "vectors"],
       ["v", "vectors"],
       ["rv", "vectors"],
-    ]) {
+    ];
+    const arrows = {};
+    for (const [name, layer] of ARROWS) {
       arrows[name] = item(layer, "path", `ix-arrow ix-a-${name}`);
+      arrows[name].setAttribute("data-arrow", name);
     }
+    // Every label names what it stands beside (data-names): an arrow, an axis, the angle.
     const labels = {};
-    for (const [name, text] of [
-      ["n", "n"],
-      ["v", "v"],
-      ["rv", "R v"],
-      ["along", "v\u2225"],
-      ["nxv", "n\u00d7v"],
-      ["phi", "\u03c6"],
+    for (const [name, text, cls] of [
+      ["v", "v", "ix-label"],
+      ["rv", "R v", "ix-label"],
+      ["n", "n", "ix-label"],
+      ["nxv", "n\u00d7v", "ix-label"],
+      ["across", "v\u22a5", "ix-label"],
+      ["along", "v\u2225", "ix-label"],
+      ["termCos", "v cos \u03c6", "ix-label ix-label-term"],
+      ["termSin", "n\u00d7v sin \u03c6", "ix-label ix-label-term"],
+      ["termAxis", "v\u2225(1\u2212cos \u03c6)", "ix-label ix-label-term"],
+      ["phi", "\u03c6", "ix-label"],
+      ["x", "x", "ix-tick"],
+      ["y", "y", "ix-tick"],
+      ["z", "z", "ix-tick"],
     ]) {
-      labels[name] = item("labels", "text", "ix-text ix-label");
+      labels[name] = item("labels", "text", `ix-text ${cls}`);
       labels[name].textContent = text;
+      labels[name].setAttribute("data-names", name);
     }
 
     return {
@@ -321,13 +439,17 @@
         const cx = W / 2;
         const cy = H / 2 + 10;
         const P = (p) => [cx + k * dot(p, right), cy - k * dot(p, up)];
+        const f = (n) => n.toFixed(1);
         const line = (p, q) => {
           const [x1, y1] = P(p);
           const [x2, y2] = P(q);
-          return `M${x1.toFixed(1)},${y1.toFixed(1)}L${x2.toFixed(1)},${y2.toFixed(1)}`;
+          return `M${f(x1)},${f(y1)}L${f(x2)},${f(y2)}`;
         };
-        // an arrow: the shaft and a head of 9 px drawn in the plane of the screen
-        const arrow = (p, q) => {
+        // an arrow from p to q: the shaft and a head of up to 10 px in the plane of the
+        // screen, as path data and as the segments the labels keep clear of
+        const segments = {};
+        const tips = {};
+        const arrow = (name, p, q) => {
           const [x1, y1] = P(p);
           const [x2, y2] = P(q);
           const len = Math.hypot(x2 - x1, y2 - y1);
@@ -339,11 +461,21 @@
           const h = Math.min(10, len * 0.5);
           const bx = x2 - ux * h;
           const by = y2 - uy * h;
-          const f = (n) => n.toFixed(1);
+          const left = [bx - uy * h * 0.45, by + ux * h * 0.45];
+          const right = [bx + uy * h * 0.45, by - ux * h * 0.45];
+          segments[name] = [
+            [
+              [x1, y1],
+              [bx, by],
+            ],
+            [[x2, y2], left],
+            [left, right],
+            [right, [x2, y2]],
+          ];
+          tips[name] = { from: [x1, y1], to: [x2, y2], dir: [ux, uy], len };
           return (
             `M${f(x1)},${f(y1)}L${f(bx)},${f(by)}` +
-            `M${f(x2)},${f(y2)}L${f(bx - uy * h * 0.45)},${f(by + ux * h * 0.45)}` +
-            `L${f(bx + uy * h * 0.45)},${f(by - ux * h * 0.45)}Z`
+            `M${f(x2)},${f(y2)}L${f(left[0])},${f(left[1])}L${f(right[0])},${f(right[1])}Z`
           );
         };
         const O = [0, 0, 0];
@@ -352,59 +484,95 @@
           [0, 1.15, 0],
           [0, 0, 1.15],
         ];
+        const lines = [];
+        const segment = (p, q) => lines.push([P(p), P(q)]);
         frame.setAttribute("d", axes.map((p) => line(O, p)).join(""));
-        axes.forEach((p, i) => {
-          const [x, y] = P(scale(1.1, p));
-          frameLabels[i].setAttribute("x", x.toFixed(1));
-          frameLabels[i].setAttribute("y", y.toFixed(1));
-        });
+        axes.forEach((p) => segment(O, p));
         axisLine.setAttribute("d", line(scale(-1.3, r.n), scale(1.3, r.n)));
+        segment(scale(-1.3, r.n), scale(1.3, r.n));
         // the circle that the tip of v runs on, about v_parallel in the plane across n
         const rho = norm(r.across);
         let d = "";
         let da = "";
+        let phiAt = null;
         if (rho > 1e-9) {
           const e1 = scale(1 / rho, r.across);
           const e2 = num.cross(r.n, e1);
           const at = (t, s) => add(r.along, add(scale(s * Math.cos(t), e1), scale(s * Math.sin(t), e2)));
+          let last = null;
           for (let i = 0; i <= 72; i++) {
-            const [x, y] = P(at((i / 72) * 2 * Math.PI, rho));
-            d += `${i ? "L" : "M"}${x.toFixed(1)},${y.toFixed(1)}`;
+            const p = at((i / 72) * 2 * Math.PI, rho);
+            const [x, y] = P(p);
+            d += `${i ? "L" : "M"}${f(x)},${f(y)}`;
+            if (last) {
+              segment(last, p);
+            }
+            last = p;
           }
           const steps = Math.max(2, Math.ceil(Math.abs(state.angle) / 5));
           for (let i = 0; i <= steps; i++) {
             const [x, y] = P(at((i / steps) * r.phi, 0.35 * rho));
-            da += `${i ? "L" : "M"}${x.toFixed(1)},${y.toFixed(1)}`;
+            da += `${i ? "L" : "M"}${f(x)},${f(y)}`;
           }
-          const [lx, ly] = P(at(r.phi / 2, 0.5 * rho));
-          labels.phi.setAttribute("x", lx.toFixed(1));
-          labels.phi.setAttribute("y", ly.toFixed(1));
+          phiAt = P(at(r.phi / 2, 0.35 * rho));
         }
-        labels.phi.style.display = rho > 1e-9 && r.phi !== 0 ? "" : "none";
         orbit.setAttribute("d", d);
         arc.setAttribute("d", da);
-        arrows.n.setAttribute("d", arrow(O, r.n));
-        arrows.v.setAttribute("d", arrow(O, r.v));
-        arrows.rv.setAttribute("d", arrow(O, r.rv));
-        arrows.along.setAttribute("d", arrow(O, r.along));
-        arrows.across.setAttribute("d", arrow(r.along, r.v));
-        arrows.nxv.setAttribute("d", arrow(r.along, add(r.along, r.nxv)));
         const a1 = r.termCos;
         const a2 = add(a1, r.termSin);
         const a3 = add(a2, r.termAxis);
-        arrows.termCos.setAttribute("d", state.terms ? arrow(O, a1) : "");
-        arrows.termSin.setAttribute("d", state.terms ? arrow(a1, a2) : "");
-        arrows.termAxis.setAttribute("d", state.terms ? arrow(a2, a3) : "");
-        const place = (name, p, dx, dy) => {
-          const [x, y] = P(p);
-          labels[name].setAttribute("x", (x + dx).toFixed(1));
-          labels[name].setAttribute("y", (y + dy).toFixed(1));
+        const drawn = {
+          n: [O, r.n],
+          v: [O, r.v],
+          rv: [O, r.rv],
+          along: [O, r.along],
+          across: [r.along, r.v],
+          nxv: [r.along, add(r.along, r.nxv)],
+          termCos: state.terms ? [O, a1] : null,
+          termSin: state.terms ? [a1, a2] : null,
+          termAxis: state.terms ? [a2, a3] : null,
         };
-        place("n", scale(1.08, r.n), 6, -4);
-        place("v", r.v, 6, -6);
-        place("rv", r.rv, 6, -8);
-        place("along", scale(0.5, r.along), -28, 4);
-        place("nxv", add(r.along, r.nxv), 6, 16);
+        for (const [name, ends] of Object.entries(drawn)) {
+          arrows[name].setAttribute("d", ends ? arrow(name, ...ends) : "");
+        }
+
+        // Each drawn arrow's label is tried at its tip first, then at points down its shaft.
+        const order = [];
+        for (const name of ["v", "rv", "n", "nxv", "across", "along", "termCos", "termSin", "termAxis"]) {
+          const tip = tips[name];
+          labels[name].style.display = tip ? "" : "none";
+          if (!tip) {
+            continue;
+          }
+          const anchors = [[...tip.to, 0]];
+          for (const [t, c] of [
+            [0.75, 1.5],
+            [0.5, 3],
+            [0.25, 4.5],
+          ]) {
+            if (tip.len * (1 - t) > 12) {
+              anchors.push([
+                tip.from[0] + t * (tip.to[0] - tip.from[0]),
+                tip.from[1] + t * (tip.to[1] - tip.from[1]),
+                c,
+              ]);
+            }
+          }
+          order.push({ node: labels[name], names: name, anchors, dir: tip.dir });
+        }
+        const showPhi = phiAt !== null && r.phi !== 0;
+        labels.phi.style.display = showPhi ? "" : "none";
+        if (showPhi) {
+          order.push({ node: labels.phi, names: "phi", anchors: [[...phiAt, 0]], dir: [0, 0] });
+        }
+        ["x", "y", "z"].forEach((name, i) => {
+          const [x0, y0] = P(O);
+          const [x1, y1] = P(axes[i]);
+          const len = Math.hypot(x1 - x0, y1 - y0);
+          const dir = len > 1e-6 ? [(x1 - x0) / len, (y1 - y0) / len] : [0, 0];
+          order.push({ node: labels[name], names: name, anchors: [[x1, y1, 0]], dir });
+        });
+        placeLabels(order, segments, lines);
       },
     };
   }
