@@ -87,6 +87,50 @@
   }
 })();
 
+// Mark the equation a link points to, on the same page as across pages. :target follows only
+// loads and fragment navigations, and Material's instant navigation reaches an anchor of the
+// same page by history.pushState, which :target does not see: so the equation of the address,
+// or of the link just followed, gets data-targeted, which extra.css highlights as :target was
+// (the root's class tells the CSS that this script, not :target, now says which one it is).
+(function () {
+  "use strict";
+
+  function mark(id) {
+    document.querySelectorAll(".equation[data-targeted]").forEach(function (node) {
+      if (node.id !== id) {
+        node.removeAttribute("data-targeted");
+      }
+    });
+    const target = id ? document.getElementById(id) : null;
+    if (target && target.classList.contains("equation")) {
+      target.setAttribute("data-targeted", "");
+    }
+  }
+
+  function fromAddress() {
+    document.documentElement.classList.add("equation-marks");
+    mark(decodeURIComponent(window.location.hash.slice(1)));
+  }
+
+  document.addEventListener("click", function (event) {
+    const link = event.target.closest ? event.target.closest("a[href*='#']") : null;
+    if (!link || event.button !== 0 || event.metaKey || event.ctrlKey || event.shiftKey) {
+      return;
+    }
+    const url = new URL(link.href, window.location.href);
+    if (url.pathname === window.location.pathname && url.origin === window.location.origin) {
+      mark(decodeURIComponent(url.hash.slice(1)));
+    }
+  });
+  window.addEventListener("hashchange", fromAddress);
+  window.addEventListener("popstate", fromAddress);
+  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
+    window.document$.subscribe(fromAddress);
+  } else {
+    window.addEventListener("load", fromAddress);
+  }
+})();
+
 // Accessible names and keyboard access for parts of Material's own markup, set again after
 // every instant navigation (document$) and, for the table wrappers, on every resize:
 // * the search overlay is role=dialog without a name: it gets one;

@@ -23,7 +23,9 @@ file://, no JavaScript, print, and Material's instant navigation.
 
 from __future__ import annotations
 
+import itertools
 import math
+import re
 import urllib.parse
 from typing import Any
 
@@ -515,3 +517,406 @@ def test_interactive_figures_are_numbered_like_the_others(site: Any) -> None:
         assert not interactive.find_all(cls="figure-downloads")
         assert not interactive.find_all("img")
         assert all(f.find_all(cls="figure-downloads") for f in figures if f is not interactive)
+
+
+# --- what a reader meets: labels, clipping, colours, the link, the phone, entries -----------
+
+#: Views the geometry drawing is turned through (azimuth, elevation in degrees): every 30
+#: degrees around, from below, level, the static figure's 24 degrees, above and straight down.
+VIEWS = [(az, el) for az in range(-180, 180, 30) for el in (-60, -24, 0, 24, 60, 90)]
+#: Rotations each view is drawn in: the default (a vertical axis, 120 degrees), a tilted axis
+#: with a small turn and the three terms hidden, and a half turn of a long vector.
+ROTATIONS = [
+    {},
+    {"axis-az-number": 30, "axis-el-number": 50, "angle-number": 20, "terms": False},
+    {"axis-az-number": -120, "axis-el-number": -20, "angle-number": 180, "vx-number": -0.35,
+     "vy-number": 1.2, "vz-number": 0.05, "terms": True},
+]  # fmt: skip
+#: States of the partial-sum explorer, the corners of its ranges included.
+EXPLORER_STATES = [
+    {"phi-number": phi, "terms-number": n, "zoom": zoom, "float64": True}
+    for phi in (0, 2, 7.5, 30, 40)
+    for n in (0, 5, 40, 150)
+    for zoom in (False, True)
+]
+
+# Sets the controls as SET_AND_READ does, and after each setting reads what is drawn: each
+# label's box and the name of what it labels, each arrow's path, and each text's box against
+# its SVG's, both as laid out on the screen.
+DRAWN = """
+([id, settings]) => {
+  const figure = document.getElementById(id);
+  const rect = (r) => [r.left, r.top, r.right, r.bottom];
+  return settings.map((setting) => {
+    for (const [suffix, value] of Object.entries(setting)) {
+      const input = document.getElementById(`${id}-${suffix}`);
+      if (input.type === "checkbox") {
+        if (input.checked !== value) { input.click(); }
+      } else {
+        input.value = String(value);
+        input.dispatchEvent(new Event("change", { bubbles: true }));
+      }
+    }
+    const labels = [...figure.querySelectorAll("text[data-names]")]
+      .filter((t) => getComputedStyle(t).display !== "none")
+      .map((t) => { const b = t.getBBox();
+                    return { names: t.dataset.names, text: t.textContent,
+                             box: [b.x, b.y, b.x + b.width, b.y + b.height] }; });
+    const arrows = [...figure.querySelectorAll("path[data-arrow]")].map((p) => ({
+      name: p.dataset.arrow, d: p.getAttribute("d") || "",
+      width: parseFloat(getComputedStyle(p).strokeWidth) }));
+    const texts = [...figure.querySelectorAll("svg text")]
+      .filter((t) => getComputedStyle(t).display !== "none" && t.textContent.trim())
+      .map((t) => ({ text: t.textContent, box: rect(t.getBoundingClientRect()),
+                     svg: rect(t.ownerSVGElement.getBoundingClientRect()) }));
+    return { view: figure.dataset.view, labels, arrows, texts };
+  });
+}
+"""
+
+
+def path_segments(d: str) -> list[tuple[float, float, float, float]]:
+    """The straight segments of SVG path data made of M, L and Z commands."""
+    segments = []
+    start = current = None
+    for command, x, y in re.findall(r"([MLZ])\s*(?:(-?[\d.]+),(-?[\d.]+))?", d):
+        if command == "Z":
+            if current and start:
+                segments.append((*current, *start))
+            current = start
+            continue
+        point = (float(x), float(y))
+        if command == "L" and current:
+            segments.append((*current, *point))
+        if command == "M":
+            start = point
+        current = point
+    return segments
+
+
+def segment_meets_box(segment: tuple[float, ...], box: tuple[float, ...]) -> bool:
+    """Whether a segment touches the inside of an axis-aligned box: an end inside, or a
+    crossing of one of its sides (orientation tests)."""
+    x1, y1, x2, y2 = segment
+    left, top, right, bottom = box
+
+    def inside(x: float, y: float) -> bool:
+        return left < x < right and top < y < bottom
+
+    if inside(x1, y1) or inside(x2, y2):
+        return True
+
+    def orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+        return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+    corners = [(left, top), (right, top), (right, bottom), (left, bottom)]
+    for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
+        d1 = orient(x1, y1, x2, y2, ax, ay)
+        d2 = orient(x1, y1, x2, y2, bx, by)
+        d3 = orient(ax, ay, bx, by, x1, y1)
+        d4 = orient(ax, ay, bx, by, x2, y2)
+        if d1 * d2 < 0 and d3 * d4 < 0:
+            return True
+    return False
+
+
+def boxes_meet(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def test_segment_and_box_geometry() -> None:
+    """The test's own geometry, on cases worked by hand."""
+    box = (0.0, 0.0, 10.0, 4.0)
+    assert segment_meets_box((-5, 2, 15, 2), box)  # straight through
+    assert segment_meets_box((5, 2, 50, 50), box)  # from inside
+    assert segment_meets_box((-1, 5, 5, -1), box)  # across a corner
+    assert not segment_meets_box((-1, 6, 12, 6), box)  # above it
+    assert not segment_meets_box((-4, 0, 0, -4), box)  # by the corner
+    assert path_segments("M0,0L3,4M5,5L6,6L7,5Z") == [
+        (0, 0, 3, 4), (5, 5, 6, 6), (6, 6, 7, 5), (7, 5, 5, 5)
+    ]  # fmt: skip
+    assert boxes_meet((0, 0, 2, 2), (1, 1, 3, 3)) and not boxes_meet((0, 0, 1, 1), (1, 0, 2, 1))
+
+
+def drawing_problems(frames: list[dict[str, Any]], where: str) -> list[str]:
+    """Labels over each other or over an arrow they do not name, drawn arrows without a
+    label, and text outside its SVG, in each frame read by DRAWN."""
+    problems = []
+    for frame in frames:
+        at = f"{where}, view {frame['view']}"
+        for text in frame["texts"]:
+            (left, top, right, bottom), (sl, st, sr, sb) = text["box"], text["svg"]
+            if left < sl - 0.5 or top < st - 0.5 or right > sr + 0.5 or bottom > sb + 0.5:
+                problems.append(f"{at}: {text['text']!r} at {text['box']} leaves its SVG {text['svg']}")
+        labels = frame["labels"]
+        names = {label["names"] for label in labels}
+        for arrow in frame["arrows"]:
+            if arrow["d"] and arrow["name"] not in names:
+                problems.append(f"{at}: the arrow {arrow['name']} has no label")
+        for i, label in enumerate(labels):
+            for other in labels[i + 1 :]:
+                if boxes_meet(label["box"], other["box"]):
+                    problems.append(f"{at}: {label['text']!r} overlaps {other['text']!r}")
+            for arrow in frame["arrows"]:
+                if arrow["name"] == label["names"] or not arrow["d"]:
+                    continue
+                # the label's box grown by half the arrow's stroke: where the stroke is drawn
+                half = arrow["width"] / 2
+                left, top, right, bottom = label["box"]
+                grown = (left - half, top - half, right + half, bottom + half)
+                if any(segment_meets_box(s, grown) for s in path_segments(arrow["d"])):
+                    problems.append(f"{at}: {label['text']!r} lies on the arrow {arrow['name']}")
+    return problems
+
+
+def srgb_to_lab(rgb: tuple[float, float, float]) -> tuple[float, float, float]:
+    """CIELAB (D65) of an sRGB colour with channels 0-255 (IEC 61966-2-1, CIE 15)."""
+
+    def linear(c: float) -> float:
+        c /= 255.0
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = map(linear, rgb)
+    # sRGB to XYZ, each relative to the white point D65 (X_n = 0.95047, Z_n = 1.08883)
+    x = (0.4124564 * r + 0.3575761 * g + 0.1804375 * b) / 0.95047
+    y = 0.2126729 * r + 0.7151522 * g + 0.0721750 * b
+    z = (0.0193339 * r + 0.1191920 * g + 0.9503041 * b) / 1.08883
+
+    def f(t: float) -> float:
+        return t ** (1 / 3) if t > (6 / 29) ** 3 else t / (3 * (6 / 29) ** 2) + 4 / 29
+
+    return 116 * f(y) - 16, 500 * (f(x) - f(y)), 200 * (f(y) - f(z))
+
+
+def luminance(rgb: tuple[float, float, float]) -> float:
+    """WCAG 2 relative luminance."""
+
+    def linear(c: float) -> float:
+        c /= 255.0
+        return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+    r, g, b = map(linear, rgb)
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b
+
+
+def contrast(a: tuple[float, float, float], b: tuple[float, float, float]) -> float:
+    la, lb = sorted((luminance(a), luminance(b)))
+    return (lb + 0.05) / (la + 0.05)
+
+
+def parse_rgb(css: str) -> tuple[float, float, float]:
+    parts = [float(p) for p in re.findall(r"[\d.]+", css)[:3]]
+    return parts[0], parts[1], parts[2]
+
+
+#: What interactive.css promises of the series colours: each at least 3:1 against the page
+#: (WCAG 2.1, 1.4.11, for parts of graphics) and every two at least 25 apart in CIELAB.
+MIN_CONTRAST = 3.0
+MIN_DELTA_E = 25.0
+
+#: Each figure's key swatches and the drawn series each one stands for.
+SERIES = {
+    GEOMETRY: {
+        "ix-k-n": ".ix-a-n", "ix-k-v": ".ix-a-v", "ix-k-along": ".ix-a-along",
+        "ix-k-across": ".ix-a-across", "ix-k-nxv": ".ix-a-nxv", "ix-k-rv": ".ix-a-rv",
+        "ix-k-terms": ".ix-a-termCos",
+    },
+    EXPLORER: {
+        "ix-k-exact": ".ix-exact", "ix-k-bound": ".ix-bound", "ix-k-float": ".ix-floats",
+        "ix-k-gap": ".ix-gap", "ix-k-nstar": ".ix-nstar",
+    },
+}  # fmt: skip
+
+COLOURS = """
+([id, series]) => {
+  const figure = document.getElementById(id);
+  const out = { background: getComputedStyle(document.body).backgroundColor, series: {} };
+  for (const [swatch, drawn] of Object.entries(series)) {
+    out.series[swatch] = {
+      key: getComputedStyle(figure.querySelector(`.ix-swatch.${swatch}`)).borderTopColor,
+      drawn: getComputedStyle(figure.querySelector(drawn)).stroke,
+    };
+  }
+  return out;
+}
+"""
+
+
+def test_colour_arithmetic() -> None:
+    """The conversions against published values: white and sRGB red in CIELAB (D65), and
+    WCAG's black-on-white 21:1."""
+    assert all(
+        abs(g - w) < 0.01 for g, w in zip(srgb_to_lab((255, 255, 255)), (100, 0, 0), strict=True)
+    )
+    assert all(
+        abs(g - w) < 0.05
+        for g, w in zip(srgb_to_lab((255, 0, 0)), (53.24, 80.09, 67.20), strict=True)
+    )
+    assert abs(contrast((0, 0, 0), (255, 255, 255)) - 21.0) < 1e-9
+
+
+# Where the view, the readout and each control are, the drawing brought under the header
+# first (as the link to the figure opens it), then, for each control, the page scrolled only
+# as far as a reader must to reach it.
+IN_VIEW = """
+(id) => {
+  const figure = document.getElementById(id);
+  const header = document.querySelector(".md-header").getBoundingClientRect().bottom;
+  const drawing = figure.querySelector(".ix-svg");
+  const readout = figure.querySelector(".ix-readout");
+  const scroll = (dy) => window.scrollBy({ top: dy, behavior: "instant" });
+  scroll(drawing.getBoundingClientRect().top - header);
+  return [...figure.querySelectorAll("input[type=range]")].map((range) => {
+    const below = range.getBoundingClientRect().bottom - window.innerHeight;
+    if (below > 0) { scroll(below + 4); }
+    const r = range.getBoundingClientRect();
+    const hit = document.elementFromPoint((r.left + r.right) / 2, (r.top + r.bottom) / 2);
+    const d = drawing.getBoundingClientRect();
+    const o = readout.getBoundingClientRect();
+    return { control: range.id, reachable: hit === range, header, height: window.innerHeight,
+             drawing: [d.top, d.bottom], readout: [o.top, o.bottom] };
+  });
+}
+"""
+
+#: The two widths and palettes every figure is driven in.
+READER_VARIANTS = [(html, palette, width) for html in FIGURES for palette in ("light", "dark")
+                   for width in (390, 1280)]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "variant", READER_VARIANTS, ids=["-".join(map(str, v)) for v in READER_VARIANTS]
+)
+def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str, int]) -> None:
+    """One page load per figure, width and palette: labels clear of each other and of the
+    arrows they do not name over a sweep of views, every drawn arrow labelled and every text
+    inside its SVG; the series colours apart and on the page; the drawing, not the text around
+    it, kept from selection by a drag; an empty or non-number entry put back and explained;
+    the link to the view carrying the figure's anchor, and reopening it lands on the figure
+    with the view and readout on screen while each control is reached."""
+    html, palette, width = variant
+    figure = FIGURES[html]
+    ctx = browser.new_context(color_scheme=palette, viewport={"width": width, "height": 844})
+    # a ceiling for conditions on a machine whose cores are busy, not a delay
+    ctx.set_default_timeout(120_000)
+    tab, errors = open_figure(ctx, server.url(html), figure)
+    where = f"{html} at {width} px, {palette}"
+
+    # the drawing over a sweep of states
+    if figure == GEOMETRY:
+        settings = [
+            {**rotation, "view-az-number": az, "view-el-number": el}
+            for rotation in ROTATIONS
+            for az, el in VIEWS
+        ]
+    else:
+        settings = EXPLORER_STATES
+    frames = tab.evaluate(DRAWN, [figure, settings])
+    problems = drawing_problems(frames, where)
+    assert not problems, f"{len(problems)} problems, the first: " + "\n".join(problems[:12])
+    if figure == GEOMETRY:
+        labelled = {label["names"] for label in frames[0]["labels"]}
+        assert {"v", "across", "along", "nxv", "rv", "n"} <= labelled, labelled
+
+    # the colours of the series
+    colours = tab.evaluate(COLOURS, [figure, SERIES[figure]])
+    page = parse_rgb(colours["background"])
+    series = {name: parse_rgb(c["key"]) for name, c in colours["series"].items()}
+    for name, c in colours["series"].items():
+        assert parse_rgb(c["drawn"]) == series[name], f"{where}: {name} drawn in another colour"
+        assert contrast(series[name], page) >= MIN_CONTRAST, (
+            f"{where}: {name} {c['key']} has {contrast(series[name], page):.2f}:1 on the page"
+        )
+    for (a, ca), (b, cb) in itertools.combinations(series.items(), 2):
+        delta = math.dist(srgb_to_lab(ca), srgb_to_lab(cb))
+        assert delta >= MIN_DELTA_E, f"{where}: {a} and {b} only {delta:.1f} apart in CIELAB"
+
+    # a drag from the drawing over the readout selects nothing; a drag along the readout does
+    tab.evaluate(
+        """(id) => { const svg = document.querySelector(`#${id} .ix-svg`);
+          const header = document.querySelector(".md-header").getBoundingClientRect().bottom;
+          window.scrollBy({ top: svg.getBoundingClientRect().top - header - 8,
+                            behavior: "instant" }); }""",
+        figure,
+    )
+    svg = tab.locator(f"#{figure} .ix-svg").first.bounding_box()
+    row = tab.locator(f"#{figure} .ix-readout dt").first.bounding_box()
+    before = tab.get_attribute(f"#{figure}", "data-view")
+    tab.mouse.move(svg["x"] + svg["width"] / 2, svg["y"] + svg["height"] / 2)
+    tab.mouse.down()
+    tab.mouse.move(row["x"] + 2, row["y"] + row["height"] / 2, steps=8)
+    tab.mouse.up()
+    assert tab.evaluate("() => getSelection().toString()") == "", f"{where}: a drag selected"
+    if figure == GEOMETRY:
+        assert tab.get_attribute(f"#{figure}", "data-view") != before, "the drag did not turn"
+    tab.mouse.move(row["x"] + 1, row["y"] + row["height"] / 2)
+    tab.mouse.down()
+    tab.mouse.move(row["x"] + row["width"] - 1, row["y"] + row["height"] / 2, steps=4)
+    tab.mouse.up()
+    assert tab.evaluate("() => getSelection().toString()").strip(), "the readout is unselectable"
+    tab.evaluate("() => getSelection().removeAllRanges()")
+
+    # entries that are not numbers are put back, and the note under the field says why
+    field = f"#{figure}-phi-number" if figure == EXPLORER else f"#{figure}-angle-number"
+    note = field.replace("-number", "-note")
+    state = "data-phi" if figure == EXPLORER else "data-angle-degrees"
+    tab.fill(field, "3")
+    tab.dispatch_event(field, "change")
+    kept = tab.get_attribute(f"#{figure}", state)
+    assert kept == "3" and tab.text_content(note) == ""
+    for typed, why in (("e", "needs a number"), ("", "was left empty")):
+        tab.focus(field)
+        tab.keyboard.press("Control+A")
+        if typed:
+            tab.keyboard.type(typed)
+        else:
+            tab.keyboard.press("Backspace")
+        tab.keyboard.press("Tab")
+        assert tab.input_value(field) == "3", f"{where}: {typed!r} left {tab.input_value(field)!r}"
+        assert tab.get_attribute(f"#{figure}", state) == kept
+        said = tab.text_content(note) or ""
+        assert why in said and "3" in said, f"{where}: the note says {said!r}"
+        assert tab.get_attribute(note, "aria-live") == "polite"
+        described = tab.get_attribute(field, "aria-describedby")
+        assert described == note[1:], "the field is not described by its note"
+    tab.fill(field, "99999")
+    tab.dispatch_event(field, "change")
+    top = "40" if figure == EXPLORER else "360"
+    assert tab.input_value(field) == top and tab.get_attribute(f"#{figure}", state) == top
+    assert "set to" in (tab.text_content(note) or "")
+
+    # the link to this view, and reopening it
+    href = tab.get_attribute(f"#{figure} .ix-permalink", "href") or ""
+    assert href.endswith(f"#{figure}"), f"{where}: the link {href} has no anchor"
+    tab.wait_for_function("(id) => location.hash === '#' + id", arg=figure)
+    assert tab.evaluate("() => location.href") == href
+    shown = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
+    tab.close()
+    if (palette == "light") != (width == 390):
+        # reopened at each width once (the palette changes nothing in where things are)
+        ctx.close()
+        assert not errors, errors
+        return
+    tab, errors2 = open_figure(ctx, href, figure)
+    tab.wait_for_function(
+        """(id) => {
+          const top = document.getElementById(id).getBoundingClientRect().top;
+          const header = document.querySelector(".md-header").getBoundingClientRect().bottom;
+          return top >= header - 1 && top < window.innerHeight / 3;
+        }""",
+        arg=figure,
+    )
+    again = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
+    assert again == shown, f"{where}: reopened as {again}, left as {shown}"
+    for spot in tab.evaluate(IN_VIEW, figure):
+        at = f"{where}, reaching {spot['control']}"
+        assert spot["reachable"], f"{at}: the control is covered"
+        for part in ("drawing", "readout"):
+            top, bottom = spot[part]
+            assert top >= spot["header"] - 1 and bottom <= spot["height"] + 1, (
+                f"{at}: the {part} is off the screen ({top:.0f} to {bottom:.0f} px, header "
+                f"{spot['header']:.0f}, window {spot['height']})"
+            )
+    tab.close()
+    ctx.close()
+    assert not errors + errors2, errors + errors2

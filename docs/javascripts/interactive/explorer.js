@@ -18,7 +18,7 @@
   const LOG_MIN = -20;
   const LOG_MAX = 20;
   const W = 360;
-  const H = 330;
+  const H = 340;
 
   function parseState(params) {
     const state = { ...DEFAULTS };
@@ -187,7 +187,7 @@
     const gap = ix.svgElement("path", { class: "ix-gap" }, g);
     const target = ix.svgElement("circle", { class: "ix-target", r: 4 }, g);
     const end = ix.svgElement("circle", { class: "ix-end", r: 4 }, g);
-    const note = ix.svgElement("text", { class: "ix-text", x: cx, y: H - 6, "text-anchor": "middle" }, svg);
+    const note = ix.svgElement("text", { class: "ix-text", x: cx, y: H - 13, "text-anchor": "middle" }, svg);
     const part = (text, cls) => ix.svgElement("tspan", { class: cls || "", text }, note);
     part("\u25cb E");
     const noteN = part("", "ix-sub");

@@ -307,68 +307,96 @@
   const boxesMeet = (a, b) => a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
   const grow = (b, d) => ({ x0: b.x0 - d, y0: b.y0 - d, x1: b.x1 + d, y1: b.y1 + d });
 
+  // The candidate spots in the order of their base cost: the anchor's, then 3 a ring further
+  // out; the direction adds at most 2 and an overlap of the label's own arrow 6, so once a
+  // spot clear of everything is found, spots whose base cost exceeds it are not tried.
+  const DIRS = Array.from({ length: DIRECTIONS }, (_, k) => {
+    const t = (2 * Math.PI * k) / DIRECTIONS;
+    return [Math.cos(t), Math.sin(t)];
+  });
+
   // labels: [{node, names, anchors: [[x, y, cost]], dir: [ux, uy]}] in the order they are
-  // placed; arrows: {name: segments}; lines: segments best kept clear (axes, circle).
+  // placed; arrows: {name: segments}; lines: segments best kept clear (axes).
   function placeLabels(labels, arrows, lines) {
+    // every box measured first and every label moved last: one layout, not one per label
+    const sizes = labels.map((label) => {
+      const box = label.node.getBBox();
+      const x = Number(label.node.getAttribute("x")) || 0;
+      const y = Number(label.node.getAttribute("y")) || 0;
+      return { dx: box.x - x, dy: box.y - y, w: box.width, h: box.height };
+    });
+    const obstacles = [];
+    for (const [name, segments] of Object.entries(arrows)) {
+      for (const [[x1, y1], [x2, y2]] of segments) {
+        obstacles.push({
+          name,
+          segment: [
+            [x1, y1],
+            [x2, y2],
+          ],
+          x0: Math.min(x1, x2),
+          x1: Math.max(x1, x2),
+          y0: Math.min(y1, y2),
+          y1: Math.max(y1, y2),
+        });
+      }
+    }
     const placed = [];
-    for (const label of labels) {
-      // the box of the text drawn at (0, 0): its size, and its offset from the text's origin
-      label.node.setAttribute("x", "0");
-      label.node.setAttribute("y", "0");
-      const size = label.node.getBBox();
-      const w = size.width;
-      const h = size.height;
-      let best = null;
+    const spots = [];
+    labels.forEach((label, i) => {
+      const { w, h } = sizes[i];
+      const tries = [];
       for (const [ax, ay, anchorCost] of label.anchors) {
-        RINGS.forEach((gap, ring) => {
-          for (let k = 0; k < DIRECTIONS; k++) {
-            const t = (2 * Math.PI * k) / DIRECTIONS;
-            const c = Math.cos(t);
-            const s = Math.sin(t);
-            const reach = gap + PAD + (Math.abs(c) * w) / 2 + (Math.abs(s) * h) / 2;
-            const cx = ax + c * reach;
-            const cy = ay + s * reach;
-            const box = { x0: cx - w / 2, y0: cy - h / 2, x1: cx + w / 2, y1: cy + h / 2 };
-            let hard = 0;
-            if (box.x0 < 1 || box.y0 < 1 || box.x1 > W - 1 || box.y1 > H - 1) {
+        RINGS.forEach((gap, ring) => tries.push([anchorCost + ring * 3, ax, ay, gap]));
+      }
+      tries.sort((a, b) => a[0] - b[0]);
+      let best = null;
+      for (const [base, ax, ay, gap] of tries) {
+        if (best && best.hard === 0 && base >= best.cost) {
+          break;
+        }
+        for (const [c, s] of DIRS) {
+          const reach = gap + PAD + (Math.abs(c) * w) / 2 + (Math.abs(s) * h) / 2;
+          const cx = ax + c * reach;
+          const cy = ay + s * reach;
+          const box = { x0: cx - w / 2, y0: cy - h / 2, x1: cx + w / 2, y1: cy + h / 2 };
+          let hard = box.x0 < 1 || box.y0 < 1 || box.x1 > W - 1 || box.y1 > H - 1 ? 1 : 0;
+          const padded = grow(box, PAD);
+          for (const other of placed) {
+            if (boxesMeet(padded, other)) {
               hard += 1;
             }
-            const padded = grow(box, PAD);
-            for (const other of placed) {
-              if (boxesMeet(padded, other)) {
+          }
+          let cost = base + (1 - (c * label.dir[0] + s * label.dir[1]));
+          if (best && hard > best.hard) {
+            continue;
+          }
+          for (const o of obstacles) {
+            if (boxesMeet(padded, o) && boxHitsSegment(padded, o.segment)) {
+              if (o.name === label.names) {
+                cost += 6;
+              } else {
                 hard += 1;
               }
             }
-            let cost = anchorCost + ring * 3 + (1 - (c * label.dir[0] + s * label.dir[1]));
-            for (const [name, segments] of Object.entries(arrows)) {
-              for (const segment of segments) {
-                if (boxHitsSegment(padded, segment)) {
-                  if (name === label.names) {
-                    cost += 6;
-                  } else {
-                    hard += 1;
-                  }
-                }
-              }
-            }
-            for (const segment of lines) {
-              if (boxHitsSegment(box, segment)) {
-                cost += 0.5;
-              }
-            }
-            if (!best || hard < best.hard || (hard === best.hard && cost < best.cost)) {
-              best = { hard, cost, box };
+          }
+          for (const segment of lines) {
+            if (boxHitsSegment(box, segment)) {
+              cost += 0.5;
             }
           }
-        });
+          if (!best || hard < best.hard || (hard === best.hard && cost < best.cost)) {
+            best = { hard, cost, box };
+          }
+        }
       }
-      if (!best) {
-        continue;
-      }
-      label.node.setAttribute("x", (best.box.x0 - size.x).toFixed(1));
-      label.node.setAttribute("y", (best.box.y0 - size.y).toFixed(1));
       placed.push(best.box);
-    }
+      spots.push(best.box);
+    });
+    labels.forEach((label, i) => {
+      label.node.setAttribute("x", (spots[i].x0 - sizes[i].dx).toFixed(1));
+      label.node.setAttribute("y", (spots[i].y0 - sizes[i].dy).toFixed(1));
+    });
   }
 
   function geometryPanel(parent) {
@@ -499,15 +527,9 @@
           const e1 = scale(1 / rho, r.across);
           const e2 = num.cross(r.n, e1);
           const at = (t, s) => add(r.along, add(scale(s * Math.cos(t), e1), scale(s * Math.sin(t), e2)));
-          let last = null;
           for (let i = 0; i <= 72; i++) {
-            const p = at((i / 72) * 2 * Math.PI, rho);
-            const [x, y] = P(p);
+            const [x, y] = P(at((i / 72) * 2 * Math.PI, rho));
             d += `${i ? "L" : "M"}${f(x)},${f(y)}`;
-            if (last) {
-              segment(last, p);
-            }
-            last = p;
           }
           const steps = Math.max(2, Math.ceil(Math.abs(state.angle) / 5));
           for (let i = 0; i <= steps; i++) {

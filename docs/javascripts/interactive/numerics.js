@@ -373,7 +373,7 @@
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
   }
 
-  // |w| scaled by the power of two that brings max |w_i| into [1/2, 1) (cross._norm_scaled).
+  // |w| scaled by the power of two that brings max |w_i| into [1/2, 1) (_numeric.norm_scaled).
   function normScaled(w) {
     const m = Math.max(Math.abs(w[0]), Math.abs(w[1]), Math.abs(w[2]));
     const e = frexp(m)[1];
