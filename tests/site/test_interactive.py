@@ -606,15 +606,15 @@ def segment_meets_box(segment: tuple[float, ...], box: tuple[float, ...]) -> boo
     if inside(x1, y1) or inside(x2, y2):
         return True
 
-    def orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
-        return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    def orient(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 
     corners = [(left, top), (right, top), (right, bottom), (left, bottom)]
     for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
-        d1 = orient(x1, y1, x2, y2, ax, ay)
-        d2 = orient(x1, y1, x2, y2, bx, by)
-        d3 = orient(ax, ay, bx, by, x1, y1)
-        d4 = orient(ax, ay, bx, by, x2, y2)
+        d1 = orient((x1, y1), (x2, y2), (ax, ay))
+        d2 = orient((x1, y1), (x2, y2), (bx, by))
+        d3 = orient((ax, ay), (bx, by), (x1, y1))
+        d4 = orient((ax, ay), (bx, by), (x2, y2))
         if d1 * d2 < 0 and d3 * d4 < 0:
             return True
     return False
@@ -635,7 +635,8 @@ def test_segment_and_box_geometry() -> None:
     assert path_segments("M0,0L3,4M5,5L6,6L7,5Z") == [
         (0, 0, 3, 4), (5, 5, 6, 6), (6, 6, 7, 5), (7, 5, 5, 5)
     ]  # fmt: skip
-    assert boxes_meet((0, 0, 2, 2), (1, 1, 3, 3)) and not boxes_meet((0, 0, 1, 1), (1, 0, 2, 1))
+    assert boxes_meet((0, 0, 2, 2), (1, 1, 3, 3))
+    assert not boxes_meet((0, 0, 1, 1), (1, 0, 2, 1))
 
 
 def drawing_problems(frames: list[dict[str, Any]], where: str) -> list[str]:
@@ -647,7 +648,9 @@ def drawing_problems(frames: list[dict[str, Any]], where: str) -> list[str]:
         for text in frame["texts"]:
             (left, top, right, bottom), (sl, st, sr, sb) = text["box"], text["svg"]
             if left < sl - 0.5 or top < st - 0.5 or right > sr + 0.5 or bottom > sb + 0.5:
-                problems.append(f"{at}: {text['text']!r} at {text['box']} leaves its SVG {text['svg']}")
+                problems.append(
+                    f"{at}: {text['text']!r} at {text['box']} leaves its SVG {text['svg']}"
+                )
         labels = frame["labels"]
         names = {label["names"] for label in labels}
         for arrow in frame["arrows"]:
@@ -863,7 +866,8 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
     tab.fill(field, "3")
     tab.dispatch_event(field, "change")
     kept = tab.get_attribute(f"#{figure}", state)
-    assert kept == "3" and tab.text_content(note) == ""
+    assert kept == "3"
+    assert tab.text_content(note) == ""
     for typed, why in (("e", "needs a number"), ("", "was left empty")):
         tab.focus(field)
         tab.keyboard.press("Control+A")
@@ -875,14 +879,16 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
         assert tab.input_value(field) == "3", f"{where}: {typed!r} left {tab.input_value(field)!r}"
         assert tab.get_attribute(f"#{figure}", state) == kept
         said = tab.text_content(note) or ""
-        assert why in said and "3" in said, f"{where}: the note says {said!r}"
+        assert why in said, f"{where}: the note says {said!r}"
+        assert "3" in said, f"{where}: the note does not give the value kept: {said!r}"
         assert tab.get_attribute(note, "aria-live") == "polite"
         described = tab.get_attribute(field, "aria-describedby")
         assert described == note[1:], "the field is not described by its note"
     tab.fill(field, "99999")
     tab.dispatch_event(field, "change")
     top = "40" if figure == EXPLORER else "360"
-    assert tab.input_value(field) == top and tab.get_attribute(f"#{figure}", state) == top
+    assert tab.input_value(field) == top
+    assert tab.get_attribute(f"#{figure}", state) == top
     assert "set to" in (tab.text_content(note) or "")
 
     # the link to this view, and reopening it
@@ -913,10 +919,10 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
         assert spot["reachable"], f"{at}: the control is covered"
         for part in ("drawing", "readout"):
             top, bottom = spot[part]
-            assert top >= spot["header"] - 1 and bottom <= spot["height"] + 1, (
-                f"{at}: the {part} is off the screen ({top:.0f} to {bottom:.0f} px, header "
-                f"{spot['header']:.0f}, window {spot['height']})"
-            )
+            off = f"{at}: the {part} is off the screen ({top:.0f} to {bottom:.0f} px, header "
+            off += f"{spot['header']:.0f}, window {spot['height']})"
+            assert top >= spot["header"] - 1, off
+            assert bottom <= spot["height"] + 1, off
     tab.close()
     ctx.close()
     assert not errors + errors2, errors + errors2

@@ -175,6 +175,58 @@ def test_equation_permalink_on_load(
     tab.close()
 
 
+def same_page_eqrefs(site: Any, nav_order: list[str]) -> tuple[str, list[str]]:
+    """The first page in nav order with links to two of its own equations, and their ids."""
+    for name in nav_order:
+        targets: list[str] = []
+        for ref in site.page(name).root.find_all("a", "eqref"):
+            href = ref.attrs.get("href", "")
+            if href.startswith("#eq-") and href[1:] not in targets:
+                targets.append(href[1:])
+        if len(targets) >= 2:
+            return name, targets[:2]
+    pytest.fail("no page links two of its own equations")
+
+
+BACKGROUND = "(id) => getComputedStyle(document.getElementById(id)).backgroundColor"
+
+
+@pytest.mark.parametrize("transport", ["http", "file"])
+def test_equation_link_on_the_same_page_marks_its_target(
+    light: Any, server: Any, site: Any, nav_order: list[str], transport: str
+) -> None:
+    """A click on (6.2) on chapter 6 highlights (6.2) as a link from another page does; a
+    second click moves the highlight (over http Material reaches the anchor by pushState,
+    which the browser's :target does not follow)."""
+    page, targets = same_page_eqrefs(site, nav_order)
+    url = server.url(page) if transport == "http" else server.file_url(page)
+    tab, errors = open_page(light, url)
+    plain = tab.evaluate(BACKGROUND, targets[0])
+    for target in targets:
+        tab.evaluate("() => document.querySelectorAll('[data-test-click]')"
+                     ".forEach((a) => a.removeAttribute('data-test-click'))")  # fmt: skip
+        link = link_to(tab, "a.eqref", f"#{target}", page)
+        link.scroll_into_view_if_needed()
+        link.click()
+        where = f"{page} over {transport}: click on #{target}"
+        assert_equation_on_screen(tab, target, where)
+        tab.wait_for_function(
+            f"([id, plain]) => ({BACKGROUND})(id) !== plain", arg=[target, plain]
+        )
+    assert tab.evaluate(BACKGROUND, targets[0]) == plain, "the first equation is still marked"
+    marked = tab.evaluate(BACKGROUND, targets[1])
+    if transport == "http":
+        assert kept_document(tab), f"{page}: the page was reloaded (no instant navigation)"
+    # the same highlight as the equation of an address opened from elsewhere
+    tab.goto(server.url(f"{page}#{targets[0]}"), wait_until="load")
+    tab.wait_for_function(
+        f"([id, plain]) => ({BACKGROUND})(id) !== plain", arg=[targets[0], plain]
+    )
+    assert tab.evaluate(BACKGROUND, targets[0]) == marked
+    assert not errors, f"{page}: console errors {errors}"
+    tab.close()
+
+
 def test_palette_toggle_persists(light: Any, server: Any, nav_order: list[str]) -> None:
     first, second = nav_order[1], nav_order[2]
     tab, errors = open_page(light, server.url(first))
