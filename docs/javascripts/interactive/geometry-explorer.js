@@ -262,6 +262,7 @@
     };
     drawing.svg.addEventListener("pointerup", stop);
     drawing.svg.addEventListener("pointercancel", stop);
+    drawing.svg.addEventListener("lostpointercapture", stop);
   }
 
   // Where the labels go. Each label is tried at points around its arrow's tip (then further
@@ -304,6 +305,15 @@
     return true;
   }
 
+  // the distance from a point to a segment
+  function reachOf([px, py], [[x1, y1], [x2, y2]]) {
+    const dx = x2 - x1;
+    const dy = y2 - y1;
+    const l2 = dx * dx + dy * dy;
+    const t = l2 > 0 ? Math.max(0, Math.min(1, ((px - x1) * dx + (py - y1) * dy) / l2)) : 0;
+    return Math.hypot(px - x1 - t * dx, py - y1 - t * dy);
+  }
+
   const boxesMeet = (a, b) => a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
   const grow = (b, d) => ({ x0: b.x0 - d, y0: b.y0 - d, x1: b.x1 + d, y1: b.y1 + d });
 
@@ -315,8 +325,10 @@
     return [Math.cos(t), Math.sin(t)];
   });
 
-  // labels: [{node, names, anchors: [[x, y, cost]], dir: [ux, uy]}] in the order they are
-  // placed; arrows: {name: segments}; lines: segments best kept clear (axes).
+  // labels: [{node, names, anchors: [[x, y, cost]], dir: [ux, uy], own: segments or null}]
+  // in the order they are placed; arrows: {name: segments}; lines: segments best kept clear
+  // (axes). A spot nearer another arrow than the label's own (`own`) costs more: the reader
+  // would take the label for that arrow's.
   function placeLabels(labels, arrows, lines) {
     // every box measured first and every label moved last: one layout, not one per label
     const sizes = labels.map((label) => {
@@ -383,6 +395,19 @@
           for (const segment of lines) {
             if (boxHitsSegment(box, segment)) {
               cost += 0.5;
+            }
+          }
+          if (label.own && (!best || hard < best.hard || cost < best.cost)) {
+            const centre = [cx, cy];
+            const mine = Math.min(...label.own.map((seg) => reachOf(centre, seg)));
+            let other = Infinity;
+            for (const o of obstacles) {
+              if (o.name !== label.names) {
+                other = Math.min(other, reachOf(centre, o.segment));
+              }
+            }
+            if (other < mine) {
+              cost += 3 + (mine - other) / 8;
             }
           }
           if (!best || hard < best.hard || (hard === best.hard && cost < best.cost)) {
@@ -580,19 +605,25 @@
               ]);
             }
           }
-          order.push({ node: labels[name], names: name, anchors, dir: tip.dir });
+          order.push({ node: labels[name], names: name, anchors, dir: tip.dir, own: segments[name] });
         }
         const showPhi = phiAt !== null && r.phi !== 0;
         labels.phi.style.display = showPhi ? "" : "none";
         if (showPhi) {
-          order.push({ node: labels.phi, names: "phi", anchors: [[...phiAt, 0]], dir: [0, 0] });
+          order.push({ node: labels.phi, names: "phi", anchors: [[...phiAt, 0]], dir: [0, 0], own: null });
         }
         ["x", "y", "z"].forEach((name, i) => {
           const [x0, y0] = P(O);
           const [x1, y1] = P(axes[i]);
           const len = Math.hypot(x1 - x0, y1 - y0);
           const dir = len > 1e-6 ? [(x1 - x0) / len, (y1 - y0) / len] : [0, 0];
-          order.push({ node: labels[name], names: name, anchors: [[x1, y1, 0]], dir });
+          const own = [
+            [
+              [x0, y0],
+              [x1, y1],
+            ],
+          ];
+          order.push({ node: labels[name], names: name, anchors: [[x1, y1, 0]], dir, own });
         });
         placeLabels(order, segments, lines);
       },
