@@ -1,9 +1,10 @@
-"""Measure what a browser transfers to show each page of a built site.
+"""Measure what a browser transfers to show each page of a built site, and how fast it opens.
 
 Usage::
 
-    python scripts/rodrigues_site/page_weight.py SITE_DIR [--page PAGE ...] [--detail PAGE]
-                                           [--max-mb MB] [--except PAGE ...] [--chromium PATH]
+    python -m rodrigues_site.page_weight SITE_DIR [--page PAGE ...] [--detail PAGE]
+                                         [--repeat N] [--baseline PAGE]
+                                         [--max-mb MB] [--except PAGE ...] [--chromium PATH]
 
 Nothing is built: ``SITE_DIR`` is a site made by ``mkdocs build``. It is served over http from
 a loopback server (no compression, as ``mkdocs serve``, ``file://`` and many static hosts do),
@@ -17,7 +18,14 @@ for one). This is the ground truth of "page weight", not an estimate from the ma
 Printed: one row per page, heaviest first, with the bytes per kind of resource, the total and
 the total gzip-compressed (level 6, what servers commonly use: what the page would cost from a
 server that compresses; woff2 fonts do not shrink). ``--detail PAGE`` lists that page's
-responses one by one. With ``--max-mb``, the exit status is 1 when a page (other than the
+responses one by one.
+
+Then a second table: each page's bytes, its number of elements once loaded, and its time to
+DOM-interactive and to the load event (from the browser's navigation timing, so the waits
+above do not count), each also as a ratio to the ``--baseline`` page (the site's 404 page by
+default: Material's page with no content to speak of), which is measured in the same run.
+Timings on a shared machine are noisy; the ratios are what compares. With ``--repeat N``
+every page is loaded N times, in N rounds over all pages, and the median of each is shown. With ``--max-mb``, the exit status is 1 when a page (other than the
 ``--except`` ones) transfers more than that many megabytes (10^6 bytes), uncompressed.
 
 The browser is ``--chromium``, else ``$CHROMIUM``, else ``/usr/bin/chromium``, driven by the
@@ -31,6 +39,7 @@ import functools
 import gzip
 import http.server
 import os
+import statistics
 import sys
 import threading
 import urllib.parse
@@ -53,6 +62,16 @@ KINDS = {
 }
 COLUMNS = ["html", "css", "js", "font", "image", "other"]
 MB = 1_000_000
+BASELINE = "404.html"
+#: Navigation timing of the document (milliseconds from its start) and its element count.
+TIMING_JS = """() => {
+  const [nav] = performance.getEntriesByType("navigation");
+  return {
+    elements: document.getElementsByTagName("*").length,
+    interactive: nav.domInteractive - nav.startTime,
+    load: nav.loadEventEnd - nav.startTime,
+  };
+}"""
 
 
 @dataclass
@@ -68,6 +87,11 @@ class Weight:
     page: str
     responses: list[Response] = field(default_factory=list)
     failed: list[str] = field(default_factory=list)
+    #: Elements in the loaded document, and seconds from navigation start to
+    #: DOM-interactive and to the end of the load event.
+    elements: int = 0
+    interactive: float = 0.0
+    load: float = 0.0
 
     @property
     def total(self) -> int:
@@ -105,6 +129,8 @@ def measure(browser: Any, origin: str, page_path: str) -> Weight:
     weight = Weight(page_path)
     context = browser.new_context()
     try:
+        # No time limit: a measurement waits for the page however slow it is.
+        context.set_default_timeout(0)
         page = context.new_page()
         seen: list[Any] = []
         page.on("response", seen.append)
@@ -112,6 +138,10 @@ def measure(browser: Any, origin: str, page_path: str) -> Weight:
         page.goto(f"{origin}/{urllib.parse.quote(page_path)}", wait_until="load")
         page.wait_for_load_state("networkidle")
         page.wait_for_timeout(500)  # a script's late fetch (the search index) is counted too
+        timing = page.evaluate(TIMING_JS)
+        weight.elements = int(timing["elements"])
+        weight.interactive = float(timing["interactive"]) / 1000
+        weight.load = float(timing["load"]) / 1000
         for response in seen:
             try:
                 body = response.body()
@@ -168,6 +198,50 @@ def detail(weight: Weight) -> str:
     return "\n".join(lines)
 
 
+def median_weight(runs: list[Weight]) -> Weight:
+    """One page's runs as one: the first run's responses, the median of each timing."""
+    first = runs[0]
+    return Weight(
+        first.page,
+        first.responses,
+        sorted({url for run in runs for url in run.failed}),
+        first.elements,
+        statistics.median(run.interactive for run in runs),
+        statistics.median(run.load for run in runs),
+    )
+
+
+def timing_table(weights: list[Weight], baseline: Weight | None, repeat: int) -> str:
+    """Bytes, elements, time to DOM-interactive and to load, and their ratios to ``baseline``."""
+    width = max(len("page"), *(len(w.page) for w in weights))
+    head = (
+        f"{'page':<{width}} {'MB':>7} {'elements':>8} {'inter s':>7} {'load s':>7}"
+        f" {'xMB':>6} {'xelem':>6} {'xinter':>6} {'xload':>6}"
+    )
+    what = "the median of" if repeat > 1 else "one load of"
+    against = f"against {baseline.page}, measured in the same run" if baseline else "no baseline"
+    lines = [
+        f"time to DOM-interactive and to the load event, {what} {repeat} per page; "
+        f"x: ratio {against}",
+        "",
+        head,
+        "-" * len(head),
+    ]
+
+    def ratio(value: float, base: float) -> str:
+        return f"{value / base:>6.2f}" if baseline is not None and base > 0 else f"{'-':>6}"
+
+    for w in sorted(weights, key=lambda w: w.interactive, reverse=True):
+        row = f"{w.page:<{width}} {mb(w.total):>7} {w.elements:>8} {w.interactive:>7.2f}"
+        row += f" {w.load:>7.2f}"
+        if baseline is not None:
+            row += f" {ratio(w.total, baseline.total)} {ratio(w.elements, baseline.elements)}"
+            row += f" {ratio(w.interactive, baseline.interactive)}"
+            row += f" {ratio(w.load, baseline.load)}"
+        lines.append(row)
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("site", type=Path, help="a built site (mkdocs build)")
@@ -177,14 +251,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--except", dest="exempt", action="append", default=[], help="a page --max-mb ignores"
     )
+    parser.add_argument(
+        "--repeat", type=int, default=1, help="load every page N times, show the medians"
+    )
+    parser.add_argument(
+        "--baseline",
+        help=f"the page the timings are compared with (default {BASELINE}, if the site has it)",
+    )
     parser.add_argument("--chromium", help="the Chromium binary")
     args = parser.parse_args(argv)
+    if args.repeat < 1:
+        parser.error(f"--repeat must be a positive number of loads; got {args.repeat}")
 
     site: Path = args.site
     if not (site / "index.html").is_file():
         parser.error(f"SITE_DIR must be a built site with an index.html; got {site}")
     pages = args.page or pages_of(site)
-    missing = [p for p in [*pages, *args.detail] if not (site / p).is_file()]
+    baseline = args.baseline or (BASELINE if (site / BASELINE).is_file() else None)
+    missing = [p for p in [*pages, *args.detail, baseline or ""] if p and not (site / p).is_file()]
     if missing:
         parser.error(f"no such page in {site}: {', '.join(missing)}")
     chromium = args.chromium or os.environ.get("CHROMIUM") or "/usr/bin/chromium"
@@ -193,16 +277,23 @@ def main(argv: list[str] | None = None) -> int:
 
     from playwright.sync_api import sync_playwright
 
-    weights: list[Weight] = []
+    measured = sorted(set(pages) | set(args.detail) | ({baseline} if baseline else set()))
+    runs: dict[str, list[Weight]] = {name: [] for name in measured}
     with serve(site) as origin, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
         try:
-            for page_path in sorted(set(pages) | set(args.detail)):
-                weights.append(measure(browser, origin, page_path))
+            # Rounds over all pages, so that a busy spell of the machine slows every page alike.
+            for _ in range(args.repeat):
+                for page_path in measured:
+                    runs[page_path].append(measure(browser, origin, page_path))
         finally:
             browser.close()
+    weights = [median_weight(runs[name]) for name in measured]
+    base = next((w for w in weights if w.page == baseline), None)
 
     print(table([w for w in weights if w.page in pages]))
+    print()
+    print(timing_table([w for w in weights if w.page in pages], base, args.repeat))
     for w in weights:
         if w.page in args.detail:
             print()

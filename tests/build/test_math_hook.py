@@ -9,7 +9,8 @@ the page and the offending label or TeX. Each build has its own cache of rendere
 The cache itself is tested both ways: through builds (a build from a full cache gives the
 same pages as one from an empty cache, without starting node) and in-process (a change of
 TeX, display flag, KaTeX version or options misses). So is the search hook
-(scripts/rodrigues_site/hooks/search_math.py), which indexes each formula as its TeX.
+(scripts/rodrigues_site/hooks/search_math.py), which indexes each formula as plain text and
+leaves solutions and excluded blocks out of the index.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import html
 import importlib
 import json
 import re
+import subprocess
 from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
@@ -64,6 +66,7 @@ def build(
     hooks: tuple[Path, ...] = (HOOK,),
     theme: str = "mkdocs",
     verbose: bool = False,
+    extensions: tuple[str, ...] = (),
 ) -> Build:
     """Build the pages (name -> Markdown) with ``nav`` (default: dict order) and the formula
     cache in ``cache`` (default: a new folder in ``tmp_path``)."""
@@ -74,6 +77,9 @@ def build(
         "SOURCE_DATE_EPOCH": "1700000000",
     }
     config = CONFIG.format(hooks=hooks_yaml, theme=theme)
+    if extensions:
+        extra = "".join(f"  - {name}\n" for name in extensions)
+        config = config.replace("  - pymdownx.superfences\n", f"  - pymdownx.superfences\n{extra}")
     return build_site(tmp_path, config, pages, nav, env=env, args=["--verbose"] if verbose else [])
 
 
@@ -418,61 +424,121 @@ def test_unreadable_cache_is_ignored(tmp_path: Path, hook: Any) -> None:
 
 
 # ---------------------------------------------------------------------------------------
-# What the search index holds of the math (scripts/rodrigues_site/hooks/search_math.py)
+# What the search index holds (scripts/rodrigues_site/hooks/search_math.py)
+
+#: A TeX control word, as a preview must not show one.
+TEX_MACRO_RE = re.compile(r"\\[A-Za-z]{2,}")
 
 
-class TextWithTex(HTMLParser):
-    """The text of a page, each KaTeX formula in it read as its TeX annotation alone."""
+class TextOutsideFormulas(HTMLParser):
+    """The text of a page outside its KaTeX formulas."""
 
     def __init__(self) -> None:
         super().__init__()
         self.chunks: list[str] = []
         self.depth = 0  # of spans inside the current formula (0: outside any)
-        self.in_annotation = False
 
     def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
         if tag == "span" and (self.depth or ("class", "katex") in attrs):
             self.depth += 1
-        self.in_annotation = tag == "annotation" and self.depth > 0
 
     def handle_endtag(self, tag: str) -> None:
         if tag == "span" and self.depth:
             self.depth -= 1
-        if tag == "annotation":
-            self.in_annotation = False
 
     def handle_data(self, data: str) -> None:
-        if not self.depth or self.in_annotation:
-            self.chunks.append(data.strip() if self.in_annotation else data)
+        if not self.depth:
+            self.chunks.append(data)
 
 
-def text_with_tex(page_html: str) -> str:
-    parser = TextWithTex()
+def text_outside_formulas(page_html: str) -> str:
+    parser = TextOutsideFormulas()
     parser.feed(page_html)
     parser.close()
     return "".join(parser.chunks)
 
 
-def test_formulas_become_their_tex(good: Build) -> None:
+def test_formulas_become_plain_text(good: Build) -> None:
     search = importlib.import_module("rodrigues_site.hooks.search_math")
     for name in ("index.html", "a.html", "b.html"):
         page = good.page(name)
-        text = search.katex_as_tex(page)
+        text = search.katex_as_text(page)
         assert '<span class="katex">' not in text, name
         assert "<math" not in text, name
         assert "katex-html" not in text, name
-        # The same text as an HTML parser reads with each formula taken as its TeX.
-        assert text_with_tex(text) == text_with_tex(page), name
-        assert (
-            text[: page.index('<span class="katex">')]
-            == page[: page.index('<span class="katex">')]
-        )
-    text = search.katex_as_tex(good.page("b.html"))
-    assert "a^2" in text
-    assert r"e^{i\phi} = \cos\phi + i \sin\phi" in text
+        prose = re.sub(r"<code>.*?</code>", "", text, flags=re.DOTALL)  # TeX shown as code
+        assert not TEX_MACRO_RE.search(text_outside_formulas(prose)), name
+        # The text around the formulas is untouched.
+        first = page.index('<span class="katex">')
+        assert text[:first] == page[:first], name
+    text = search.katex_as_text(good.page("b.html"))
+    assert "Inline a² and a display" in text
+    assert "e^(iϕ) = cos ϕ + i sin ϕ" in text
+    # An aligned block: its lines in order, with the equation's number.
+    assert "x = cos ϕ; [n] = y (1.2)" in text
+    assert "y = [ω]_× x (2.1)" in search.katex_as_text(good.page("a.html"))
 
 
-def test_search_index_holds_each_formula_once_as_tex(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("tex", "plain"),
+    [
+        (r"\frac{a+b}{2}", "(a + b)/2"),
+        (r"\tfrac12\phi^2", "(1/2)ϕ²"),
+        (r"\sqrt{2\pi N}", "√(2πN)"),
+        (r"\sum_{k=0}^{N-1} x_k", "∑_(k = 0)^(N − 1) x_k"),
+        (r"n_i n_j = -1", "n_i n_j = −1"),
+        (r"\mathbf n\mathbf n^T - I", "nnᵀ − I"),
+        (r"2^{-52} \approx 2.2 \times 10^{-16}", "2⁻⁵² ≈ 2.2×10⁻¹⁶"),
+        (r"\begin{pmatrix} 1 & 0 \\ 0 & 1 \end{pmatrix}", "(1, 0; 0, 1)"),
+        (r"\sin^2(\phi/2)", "sin²(ϕ/2)"),
+    ],
+)
+def test_plain_rendering_of_mathml(tex: str, plain: str) -> None:
+    """KaTeX's MathML of ``tex`` (rendered by node here) reads as ``plain``."""
+    search = importlib.import_module("rodrigues_site.hooks.search_math")
+    script = (
+        "const k = require('katex'); process.stdout.write(k.renderToString("
+        f"{json.dumps(tex)}, {{output: 'mathml', throwOnError: true}}))"
+    )
+    done = subprocess.run(
+        ["node", "-e", script], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    assert search.mathml_text(done.stdout) == plain
+
+
+SOLUTIONS = r"""
+    # Exercises
+
+    Before the exercise.
+
+    ## An exercise
+
+    Show that the spin returns.
+
+    ??? success "Solution"
+        The answer is fortytwo.
+
+        <div markdown>
+        A nested block, inner.
+        </div>
+
+        And after the nested block, stillhidden.
+
+    <div data-search-exclude markdown>
+    Excluded outerword.
+
+    <div markdown>
+    Excluded innerword.
+    </div>
+
+    Excluded afterinner, with $\phi$.
+    </div>
+
+    After the solutions, keptword.
+    """
+
+
+def test_search_index_holds_formulas_once_as_text_and_no_solution(tmp_path: Path) -> None:
     pages = {
         "index.md": r"""
             # Home
@@ -483,18 +549,32 @@ def test_search_index_holds_each_formula_once_as_tex(tmp_path: Path) -> None:
             \cross{\vect{\omega}}\,v = \vect{\omega} \times v
             \label{eq:cross}
             $$
-            """
+            """,
+        "exercises.md": SOLUTIONS,
     }
-    result = build(tmp_path, pages, hooks=(HOOK, SEARCH_HOOK), theme="material")
+    result = build(
+        tmp_path,
+        pages,
+        hooks=(HOOK, SEARCH_HOOK),
+        theme="material",
+        extensions=("admonition", "pymdownx.details", "md_in_html"),
+    )
     assert result.returncode == 0, result.log
     index = json.loads((result.site / "search" / "search_index.json").read_text("utf-8"))
     text = " ".join(doc["text"] for doc in index["docs"])
-    assert r"\sum_{k=0}^{N-1} x_k" in text
-    assert text.count(r"\sum_{k=0}^{N-1} x_k") == 1
-    assert r"\cross{\vect{\omega}}\,v = \vect{\omega} \times v" in text
-    assert "∑" not in text, "KaTeX's rendered characters must not be indexed"
-    assert "ω" not in text
-    assert "ϕ" not in text
+    assert not TEX_MACRO_RE.search(text), TEX_MACRO_RE.search(text)
+    assert "∑_(k = 0)^(N − 1) x_k" in text
+    assert "[ω]_× v = ω×v (1.1)" in text
+    # Once: not MathML, annotation and HTML run together.
+    assert text.count("ω") == 2
+    assert text.count("ϕ") == 1
     assert "in a sentence" in text
-    # The page itself still shows KaTeX's output.
-    assert '<span class="katex-html"' in (result.site / "index.html").read_text("utf-8")
+    for hidden in ("fortytwo", "inner", "stillhidden", "outerword", "afterinner"):
+        assert hidden not in text, f"{hidden!r}, in a solution or an excluded block, was indexed"
+    for kept in ("Before the exercise", "Show that the spin returns", "keptword"):
+        assert kept in text
+    # The pages themselves still show KaTeX's output and the solutions.
+    assert '<span class="katex' in (result.site / "index.html").read_text("utf-8")
+    shown = (result.site / "exercises.html").read_text("utf-8")
+    assert "fortytwo" in shown
+    assert "afterinner" in shown

@@ -34,8 +34,8 @@ def search_text(page_html: str) -> str:
 
 
 def test_search_plugin_indexes_in_page_context() -> None:
-    # scripts/rodrigues_site/hooks/search_math.py hands the search plugin each page's formulas as TeX for
-    # the length of the page_context event only.
+    # scripts/rodrigues_site/hooks/search_math.py hands the search plugin each page's text to
+    # index (formulas as plain text, no solutions) for the length of the page_context event.
     source = inspect.getsource(SearchPlugin.on_page_context)
     assert "add_entry_from_context(page)" in source, (
         "Material's search plugin no longer indexes pages in on_page_context: move the "
@@ -44,7 +44,7 @@ def test_search_plugin_indexes_in_page_context() -> None:
 
 
 def test_search_exclude_still_stops_at_a_nested_element_of_the_same_tag() -> None:
-    # Why scripts/rodrigues_site/hooks/search_math.py does not mark KaTeX's spans data-search-exclude.
+    # Why scripts/rodrigues_site/hooks/search_math.py removes data-search-exclude elements itself.
     page = (
         '<h1 id="t">T</h1><p>kept <span data-search-exclude>hidden '
         "<span>inner</span> after-inner</span> end</p>"

@@ -481,8 +481,10 @@ def _equation_html(
         href = get_relative_url(equation.page_url, page.url) + "#" + target
         return (
             f'<div class="equation equation-restated" data-label="{equation.label}">{body}'
-            f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
-            f'<span class="equation-tools"><a class="equation-permalink" href="{href}" '
+            f'<span class="equation-number-narrow" aria-hidden="true" data-search-exclude>'
+            f"({number})</span>"
+            f'<span class="equation-tools" data-search-exclude>'
+            f'<a class="equation-permalink" href="{href}" '
             f'title="Equation ({number}) where it is derived">where ({number}) is derived'
             f"</a></span></div>"
         )
@@ -497,8 +499,10 @@ def _equation_html(
         f'data-number="{number}">{body}'
         # Shown instead of KaTeX's tag on narrow screens, where a wide formula scrolls
         # and would hide a tag at its right end.
-        f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
-        f'<span class="equation-tools">{code}'
+        f'<span class="equation-number-narrow" aria-hidden="true" data-search-exclude>'
+        f"({number})</span>"
+        # The number and the tools repeat the formula's own tag: not for search previews.
+        f'<span class="equation-tools" data-search-exclude>{code}'
         f'<a class="equation-permalink" href="#{target}" '
         f'aria-label="Link to equation ({number})" title="Link to equation ({number})">#</a>'
         f'<button type="button" class="equation-copy" data-tex="{source}" '
