@@ -179,9 +179,6 @@ pages:
       - eq:log-projection-proof
     figures:
       - fig-angle-recovery
-  performance.md:
-    figures:
-      - fig-bench-cost
   exercises.md:
     equations:
       - eq:exercise-commutator
@@ -241,3 +238,6 @@ pages:
       - eq:procrustes
       - eq:taylor-integral
       - eq:fl-model
+  performance.md:
+    figures:
+      - fig-bench-cost

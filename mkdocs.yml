@@ -60,12 +60,13 @@ nav:
       - convergence.md
       - floating-point.md
       - inverse.md
-      - performance.md
   - exercises.md
   - original-derivation.md
-  - Appendix: appendix.md
+  - Appendix:
+      - appendix.md
   - notation.md
   - references.md
+  - performance.md
   - API reference:
       - api/index.md
       - api/cross.md

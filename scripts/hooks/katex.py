@@ -6,6 +6,7 @@ MkDocs hook: math rendered at build time by KaTeX, equations numbered by chapter
 from rodrigues_site.hooks.katex import (
     on_build_error,
     on_config,
+    on_env,
     on_files,
     on_nav,
     on_page_content,
@@ -16,6 +17,7 @@ from rodrigues_site.hooks.katex import (
 __all__ = [
     "on_build_error",
     "on_config",
+    "on_env",
     "on_files",
     "on_nav",
     "on_page_content",

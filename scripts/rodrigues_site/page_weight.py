@@ -221,8 +221,8 @@ def timing_table(weights: list[Weight], baseline: Weight | None, repeat: int) ->
     what = "the median of" if repeat > 1 else "one load of"
     against = f"against {baseline.page}, measured in the same run" if baseline else "no baseline"
     lines = [
-        f"time to DOM-interactive and to the load event, {what} {repeat} per page; "
-        f"x: ratio {against}",
+        f"time to DOM-interactive and to the load event, {what} {repeat} per page; x: ratio "
+        + against,
         "",
         head,
         "-" * len(head),

@@ -202,3 +202,47 @@ def test_chapter_numbers_follow_nav(site: Any, nav_order: list[str]) -> None:
     expected = [str(i) for i in range(1, len(chapters) + 1)]
     expected += [chr(ord("A") + i) for i in range(appendices)]
     assert [n for _, n in numbers] == expected, f"chapters in nav order: {numbers}"
+
+
+def heading_text(element: Any) -> str:
+    """An element's text without the heading's permalink, spaces squashed."""
+    parts = [
+        c if isinstance(c, str) else heading_text(c)
+        for c in element.children
+        if isinstance(c, str) or "headerlink" not in c.classes()
+    ]
+    return " ".join("".join(parts).split())
+
+
+def test_sidebar_titles_carry_the_chapter_numbers(site: Any, nav_order: list[str]) -> None:
+    """Every numbered page is listed in the sidebar as its H1 reads, number included, on every
+    page, and the browser's title says the same; unnumbered pages (the home page aside) come
+    after every numbered chapter and appendix."""
+    # The numbered pages' H1s, number first ("8 Convergence").
+    h1 = {
+        name: heading_text(site.page(name).article.find_all("h1")[0])
+        for name in nav_order
+        if chapter_of(site.page(name)) is not None
+    }
+    problems = []
+    for name in nav_order:
+        page = site.page(name)
+        sidebar = page.root.find_all("nav", "md-nav--primary")[0]
+        for link in sidebar.find_all("a", "md-nav__link"):
+            target = link.attrs.get("href", "").split("#")[0]
+            shown = " ".join(link.text().split())
+            if "#" in link.attrs.get("href", "") or not target:
+                continue
+            listed = site.resolve(name, target)[0]
+            if listed in h1 and shown != h1[listed]:
+                problems.append(
+                    f"{name}: the sidebar lists {listed} as {shown!r}, not {h1[listed]!r}"
+                )
+        title = " ".join(page.root.find_all("title")[0].text().split())
+        if name in h1 and not title.startswith(h1[name] + " - "):
+            problems.append(f"{name}: the browser's title {title!r} is not its H1 {h1[name]!r}")
+    assert not problems, "\n".join(problems[:20])
+    numbered = [name in h1 for name in nav_order]
+    last_numbered = max(i for i, n in enumerate(numbered) if n)
+    early = [name for i, name in enumerate(nav_order[1:last_numbered], start=1) if not numbered[i]]
+    assert not early, f"unnumbered pages among the numbered chapters: {early}"

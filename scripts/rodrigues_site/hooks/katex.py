@@ -98,6 +98,7 @@ class Implementation:
 @dataclass
 class State:
     chapters: dict[str, str] = field(default_factory=dict)  # src_uri -> chapter number
+    pages: list[Page] = field(default_factory=list)  # the nav's pages, in order
     equations: dict[str, Equation] = field(default_factory=dict)
     implementations: dict[str, list[Implementation]] = field(default_factory=dict)
     renderer: Renderer | None = None
@@ -307,6 +308,7 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     STATE.equations.clear()
     STATE.implementations.clear()
     chapters = chapter_numbers(nav)
+    STATE.pages = list(nav.pages)
     for page in nav.pages:
         if page.file.src_uri not in chapters:
             continue  # a page made by a plugin (the print page) is not a chapter
@@ -542,6 +544,21 @@ def _link_eqrefs(text: str, page: Page) -> str:
 def _excerpt(tex: str) -> str:
     flat = " ".join(tex.split())
     return flat if len(flat) <= 80 else flat[:77] + "..."
+
+
+def on_env(env: Any, config: Any, files: Files) -> Any:
+    """Every numbered page's title carries its number, as its H1 does: the sidebar, the
+    footer's previous and next links and the browser's title show it.
+
+    Here, once every page is rendered and before any is written: each page's sidebar lists
+    every other page's title.
+    """
+    for page in STATE.pages:
+        number = STATE.chapters.get(page.file.src_uri)
+        title = page.title
+        if number is not None and title and not title.startswith(f"{number} "):
+            page.title = f"{number} {title}"
+    return env
 
 
 def on_post_build(config: Any) -> None:
