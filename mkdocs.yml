@@ -124,14 +124,6 @@ plugins:
             show_symbol_type_heading: true
             show_symbol_type_toc: true
             filters: ["!^_"]
-  - print-site:
-      add_to_navigation: true
-      print_page_title: "The whole site, for print"
-      add_table_of_contents: true
-      add_cover_page: false
-      enumerate_headings: false
-      enumerate_figures: false
-      path_to_pdf: ""
 
 hooks:
   - scripts/hooks/katex.py
@@ -139,7 +131,6 @@ hooks:
   - scripts/hooks/exercises.py
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
-  - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
 
 extra_css:

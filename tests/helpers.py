@@ -16,6 +16,7 @@ import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -24,6 +25,12 @@ BIN = Path(sys.executable).parent
 
 #: Debian's Chromium, unless $CHROMIUM names another.
 CHROMIUM = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+
+#: How long one wait of a test (a page to load, a condition in a page, a notebook cell, a
+#: tool) may last before the test fails as hung, in seconds. Tests wait on conditions; this
+#: ceiling only turns a hang into a failure, so it is far above any normal wait: a machine
+#: busy with other work makes the tests slower, not red. RODRIGUES_TEST_PATIENCE sets it.
+PATIENCE = float(os.environ.get("RODRIGUES_TEST_PATIENCE", "600"))
 
 #: The deep hypothesis profile (see conftest.py) multiplies every example count by this.
 DEEP_FACTOR = 50 if os.environ.get("HYPOTHESIS_PROFILE") == "deep" else 1
@@ -43,6 +50,26 @@ def tool(name: str) -> str:
     if found is None:
         pytest.fail(f"{name} is not installed: run `uv sync --locked`")
     return found
+
+
+#: Resolves once Material's instant navigation has its sitemap (it takes over clicks on
+#: links then), and at once over file://, where it stays off; then lets the tasks queued
+#: by the sitemap's arrival run.
+INSTANT_READY_JS = """async () => {
+  if (location.protocol === "file:") return true;
+  const arrived = () => performance.getEntriesByType("resource").some(
+    (e) => e.name.endsWith("/sitemap.xml") && e.responseEnd > 0);
+  while (typeof document$ === "undefined" || !arrived()) {
+    await new Promise((done) => setTimeout(done, 10));  // polled, not waited out
+  }
+  for (let i = 0; i < 2; i += 1) await new Promise((done) => setTimeout(done, 0));
+  return true;
+}"""
+
+
+def wait_for_instant_navigation(tab: Any) -> None:
+    """Wait until a click on a link of ``tab`` is Material's instant navigation (over http)."""
+    tab.evaluate(INSTANT_READY_JS)
 
 
 def chromium_executable() -> str | None:

@@ -20,7 +20,7 @@ window.rodriguesPrint = (() => {
     return span ? squash(span.textContent) : "";
   }
 
-  // The whole-site print page: parts (nav sections), pages, and each page's sections.
+  // The book (rodrigues_site/book.py): parts (nav sections), pages, and each page's sections.
   function bookEntries() {
     const entries = [];
     for (const section of document.querySelectorAll("#print-site-page section.print-page")) {

@@ -5,8 +5,9 @@ Usage::
     python scripts/rodrigues_site/print_pdf.py SITE_DIR [--output FILE] [--handouts DIR] [--no-handouts]
                                          [--chromium PATH]
 
-``SITE_DIR`` is a built site (``mkdocs build``). The book is printed from its
-``print_page.html`` (made by the print-site plugin) to ``SITE_DIR/rodrigues.pdf`` unless
+``SITE_DIR`` is a built site (``mkdocs build``). The book is printed from every page of its
+nav joined into one document (:mod:`rodrigues_site.book`, written into the site as
+``book.html`` while it prints, then removed) to ``SITE_DIR/rodrigues.pdf`` unless
 ``--output`` says otherwise; each numbered chapter ``NAME.html`` is printed to ``NAME.pdf`` in
 ``--handouts`` (default: beside the page, so the PDF's address is the page's with ``.pdf``).
 
@@ -52,10 +53,11 @@ from typing import Any
 
 import yaml
 
+from rodrigues_site.book import BOOK, BookError, write_book
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 from rodrigues_site.paths import ROOT
 
-PRINT_PAGE = "print_page.html"
+PRINT_PAGE = BOOK
 DEFAULT_NAME = "rodrigues.pdf"
 SCRIPT = Path(__file__).with_suffix(".js")
 VERSION_FILE = ROOT / "src" / "rodrigues" / "_version.py"
@@ -321,7 +323,7 @@ class Printer:
         self.browser = browser
         self.context: Context | None = None
         # The pages' own scripts change nothing on paper (figures and equations are static
-        # HTML; the print page's script builds the contents replaced here) and take most of
+        # HTML; the contents are made here) and take most of
         # the time a page needs to load: they stay off.
         self.tabs = browser.new_context(java_script_enabled=False)
 
@@ -332,8 +334,6 @@ class Printer:
         path = self.site / name
         if not path.is_file():
             msg = f"{path} does not exist: build the site first (`mkdocs build`)"
-            if name == PRINT_PAGE:
-                msg += ", with the print-site plugin enabled in mkdocs.yml"
             raise PrintError(msg)
         tab = self.tabs.new_page()
         tab.goto(path.as_uri(), wait_until="load", timeout=300_000)
@@ -360,7 +360,7 @@ class Printer:
         return self.context
 
     def print(self, name: str, output: Path) -> Printed:
-        """Print the book (``print_page.html``) or one chapter page to ``output``."""
+        """Print the book (:data:`PRINT_PAGE`, once written) or one chapter page to ``output``."""
         start = time.perf_counter()
         book = name == PRINT_PAGE
         tab = self._open(name)
@@ -450,18 +450,22 @@ def print_all(
     """
     output = (output or site / DEFAULT_NAME).resolve()
     handouts = (handouts or site).resolve()
-    if not (site / PRINT_PAGE).is_file():
-        msg = (
-            f"{site / PRINT_PAGE} does not exist: build the site first (`mkdocs build`), with "
-            "the print-site plugin enabled in mkdocs.yml"
-        )
+    if not (site / "index.html").is_file():
+        msg = f"{site} holds no index.html: build the site first (`mkdocs build`)"
         raise PrintError(msg)
     if browser is None:
         with launch(chromium) as own:
             return print_all(site, output, handouts, with_handouts=with_handouts, browser=own)
     printer = Printer(site, browser)
     try:
-        done = [printer.print(PRINT_PAGE, output)]
+        try:
+            written = write_book(site)
+        except BookError as error:
+            raise PrintError(str(error)) from error
+        try:
+            done = [printer.print(PRINT_PAGE, output)]
+        finally:
+            written.unlink()
         if with_handouts:
             for _, name in chapters(site):
                 done.append(printer.print(name, handouts / Path(name).with_suffix(".pdf")))
@@ -472,7 +476,7 @@ def print_all(
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("site", type=Path, help="the built site directory (holds print_page.html)")
+    parser.add_argument("site", type=Path, help="the built site directory (mkdocs build)")
     parser.add_argument(
         "--output", "-o", type=Path, help=f"the book's PDF (default SITE/{DEFAULT_NAME})"
     )

@@ -15,7 +15,6 @@ from typing import Any
 
 from material.plugins.search.plugin import Parser, SearchPlugin
 from matplotlib import mathtext
-from mkdocs_print_site_plugin import renderer, urls
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -57,24 +56,6 @@ def test_search_exclude_still_stops_at_a_nested_element_of_the_same_tag() -> Non
         "Material's search parser now skips the whole of an element marked "
         "data-search-exclude, nested spans included: scripts/rodrigues_site/hooks/search_math.py can mark "
         "each KaTeX formula's MathML and HTML that way instead of swapping page.content"
-    )
-
-
-def test_print_site_anchor_rewriting_is_the_one_replaced() -> None:
-    # scripts/rodrigues_site/hooks/print_page.py replaces urls.update_anchor_ids of mkdocs-print-site-plugin
-    # 2.9 (its ids on headings, sup and li only; its scan quadratic in a line's length).
-    assert source_hash(urls.update_anchor_ids) == "0aee9101114eb8e4", (
-        "mkdocs-print-site-plugin changed urls.update_anchor_ids: re-check whether it now "
-        "rewrites the ids of equations (div) and figures in linear time (then delete the "
-        "override in scripts/rodrigues_site/hooks/print_page.py), else that the override still does all "
-        "the new version does, then update this hash and the pin in pyproject.toml"
-    )
-    # The replacement takes effect only because fix_internal_links looks it up at call time.
-    assert "update_anchor_ids(page_html, page_key)" in inspect.getsource(urls.fix_internal_links)
-    assert renderer.fix_internal_links is urls.fix_internal_links
-    assert not hasattr(renderer, "update_anchor_ids"), (
-        "print-site's renderer imports update_anchor_ids itself: the override in "
-        "scripts/rodrigues_site/hooks/print_page.py must replace it there too"
     )
 
 

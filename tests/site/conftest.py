@@ -39,14 +39,13 @@ from typing import Any
 import pytest
 import yaml
 
-from helpers import CHROMIUM, chromium_executable
+from helpers import CHROMIUM, PATIENCE, chromium_executable
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 PREFERRED_PORT = 8000
-#: Pages made by plugins, not from docs/*.md.
-PRINT_PAGE = "print_page.html"
+#: The page made by the theme, not from docs/*.md.
 NOT_FOUND = "404.html"
 
 
@@ -88,8 +87,8 @@ def source_pages() -> list[str]:
 
 
 def all_pages() -> list[str]:
-    """Every page a reader can open: the Markdown pages, the print page and the 404 page."""
-    return [*source_pages(), PRINT_PAGE, NOT_FOUND]
+    """Every page a reader can open: the Markdown pages and the 404 page."""
+    return [*source_pages(), NOT_FOUND]
 
 
 def nav_pages() -> list[str]:
@@ -149,8 +148,7 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
     elif "page" in names:
         metafunc.parametrize("page", all_pages())
     if "audited_page" in names:
-        # The print page repeats every other page: auditing it too would add minutes.
-        metafunc.parametrize("audited_page", [p for p in all_pages() if p != PRINT_PAGE])
+        metafunc.parametrize("audited_page", all_pages())
     if "scheme" in names and "transport" not in names:
         metafunc.parametrize("scheme", ["light", "dark"])
 
@@ -520,14 +518,35 @@ def playwright_instance() -> Iterator[Any]:
         yield pw
 
 
+class PatientBrowser:
+    """A Playwright browser whose contexts wait as long as :data:`helpers.PATIENCE` allows.
+
+    Playwright's own default (30 s a wait) is a clock, and a busy machine outlasts it: every
+    context made here waits on its conditions (a load event, a selector, a function) with
+    the one ceiling against a hang instead.
+    """
+
+    def __init__(self, browser: Any) -> None:
+        self._browser = browser
+
+    def new_context(self, **options: Any) -> Any:
+        context = self._browser.new_context(**options)
+        context.set_default_timeout(PATIENCE * 1000)
+        context.set_default_navigation_timeout(PATIENCE * 1000)
+        return context
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._browser, name)
+
+
 @pytest.fixture(scope="session")
 def browser(playwright_instance: Any) -> Iterator[Any]:
     executable = chromium_executable()
     instance = playwright_instance.chromium.launch(
-        executable_path=executable, args=list(HEADLESS_FLAGS)
+        executable_path=executable, args=list(HEADLESS_FLAGS), timeout=PATIENCE * 1000
     )
     try:
-        yield instance
+        yield PatientBrowser(instance)
     finally:
         instance.close()
 
@@ -554,7 +573,6 @@ async () => {
   await Promise.all(images.map((img) => img.complete ? null : new Promise((done) => {
     img.addEventListener("load", done, { once: true });
     img.addEventListener("error", done, { once: true });
-    setTimeout(done, 5000);
   })));
   out.images = images.map((img) => ({
     src: img.getAttribute("src"), url: img.currentSrc || img.src, alt: img.getAttribute("alt"),
@@ -709,12 +727,10 @@ class Visitor:
         tab.on("pageerror", lambda e: visit.page_errors.append(str(e)))
         start = time.perf_counter()
         try:
-            response = tab.goto(visit.url, wait_until="load", timeout=60_000)
+            response = tab.goto(visit.url, wait_until="load")
             visit.status = response.status if response is not None else None
             visit.dom = tab.evaluate(INSPECT_JS)
-            if transport == "http" and page != PRINT_PAGE:
-                # The print page is every other page again: auditing it would double the
-                # audit time for nothing new.
+            if transport == "http":
                 visit.axe = self._audit(tab, scheme)
                 if self.shots is not None:
                     name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"

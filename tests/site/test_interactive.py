@@ -32,6 +32,7 @@ import numpy as np
 import pytest
 
 import rodrigues
+from helpers import wait_for_instant_navigation
 from rodrigues.error import lagrange_bound, terms_needed, truncation_error
 from rodrigues.series import euler_partial_sums, euler_series
 
@@ -81,7 +82,6 @@ def close(got: float, want: float, rel: float = REL, absolute: float = 0.0) -> b
 @pytest.fixture(scope="module")
 def context(browser: Any) -> Any:
     ctx = browser.new_context(viewport={"width": 1280, "height": 900})
-    ctx.set_default_timeout(30_000)
     yield ctx
     ctx.close()
 
@@ -484,14 +484,12 @@ def test_euler_chapter_link_opens_the_explorer(browser: Any, server: Any) -> Non
         tab.on("console", lambda m, out=errors: out.append(m.text) if m.type == "error" else None)
         tab.on("pageerror", lambda e, out=errors: out.append(str(e)))
         tab.goto(url, wait_until="load")
-        if url.startswith("http"):
-            tab.wait_for_function("() => typeof document$ !== 'undefined'")
-            tab.wait_for_timeout(300)
+        wait_for_instant_navigation(tab)
         tab.evaluate("() => { window.__stay = true; }")
         link = tab.locator(f"a.figref[href$='#{EXPLORER}']").first
         number = link.text_content()
         link.click()
-        tab.wait_for_selector(f"#{EXPLORER}[data-ready] .ix-body", timeout=10_000)
+        tab.wait_for_selector(f"#{EXPLORER}[data-ready] .ix-body")
         assert tab.get_attribute(f"#{EXPLORER}", "data-phi") == "2"
         caption = tab.text_content(f"#{EXPLORER} figcaption") or ""
         assert caption.startswith(f"{number}:"), (number, caption[:40])

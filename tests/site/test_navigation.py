@@ -13,6 +13,8 @@ from typing import Any
 
 import pytest
 
+from helpers import wait_for_instant_navigation
+
 MARKER = "__rodriguesNoReload"
 
 
@@ -34,9 +36,7 @@ def open_page(context: Any, url: str) -> tuple[Any, list[str]]:
     tab.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
     tab.on("pageerror", lambda e: errors.append(str(e)))
     tab.goto(url, wait_until="load")
-    # Instant navigation hooks its click handler once the sitemap has arrived.
-    tab.wait_for_function("() => typeof document$ !== 'undefined'", timeout=10_000)
-    tab.wait_for_timeout(300)
+    wait_for_instant_navigation(tab)
     tab.evaluate(f"() => {{ window.{MARKER} = true; }}")
     return tab, errors
 
@@ -65,7 +65,7 @@ def kept_document(tab: Any) -> bool:
 
 
 def assert_equation_on_screen(tab: Any, target: str, where: str) -> None:
-    tab.wait_for_selector(f"[id='{target}']", state="attached", timeout=10_000)
+    tab.wait_for_selector(f"[id='{target}']", state="attached")
     try:
         tab.wait_for_function(
             """(id) => {
@@ -73,7 +73,6 @@ def assert_equation_on_screen(tab: Any, target: str, where: str) -> None:
                 return r.top >= 0 && r.bottom <= window.innerHeight;
             }""",
             arg=target,
-            timeout=5_000,
         )
     except Exception:  # noqa: BLE001 (report the geometry instead of the timeout)
         box = tab.evaluate(
@@ -108,7 +107,6 @@ def assert_equation_on_screen(tab: Any, target: str, where: str) -> None:
 @pytest.fixture
 def light(browser: Any) -> Any:
     context = browser.new_context(color_scheme="light", viewport={"width": 1280, "height": 900})
-    context.set_default_timeout(10_000)
     yield context
     context.close()
 
@@ -119,12 +117,8 @@ def test_instant_navigation_between_chapters(
     first, second = nav_order[1], nav_order[2]
     tab, errors = open_page(light, server.url(first))
     link_to(tab, ".md-footer__link--next", second, first).click()
-    tab.wait_for_function(
-        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
-    )
-    tab.wait_for_function(
-        "(name) => document.querySelector('article h1') !== null", arg=second, timeout=10_000
-    )
+    tab.wait_for_function("(name) => location.pathname.endsWith('/' + name)", arg=second)
+    tab.wait_for_function("(name) => document.querySelector('article h1') !== null", arg=second)
     how = "rewritten sitemap" if server.rewrites_sitemap else "site_url origin"
     assert kept_document(tab), (
         f"clicking 'next' from {first} to {second} over {server.origin} ({how}) reloaded the "
@@ -152,9 +146,7 @@ def test_equation_link_to_another_page(
     link.click()
     destination, _ = site.resolve(page, href)
     # Not the hash: navigation.tracking rewrites it to the heading in view once scrolled.
-    tab.wait_for_function(
-        "(name) => location.pathname.endsWith('/' + name)", arg=destination, timeout=10_000
-    )
+    tab.wait_for_function("(name) => location.pathname.endsWith('/' + name)", arg=destination)
     where = f"{page} over {transport}: click on {href}"
     assert_equation_on_screen(tab, target, where)
     if transport == "http":
@@ -181,11 +173,9 @@ def test_palette_toggle_persists(light: Any, server: Any, nav_order: list[str]) 
     scheme = "() => document.body.getAttribute('data-md-color-scheme')"
     assert tab.evaluate(scheme) == "default"
     tab.locator("label[title='Switch to the dark palette']").first.click()
-    tab.wait_for_function(f"() => ({scheme})() === 'slate'", timeout=5_000)
+    tab.wait_for_function(f"() => ({scheme})() === 'slate'")
     link_to(tab, ".md-footer__link--next", second, first).click()
-    tab.wait_for_function(
-        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
-    )
+    tab.wait_for_function("(name) => location.pathname.endsWith('/' + name)", arg=second)
     assert tab.evaluate(scheme) == "slate", "the dark palette was lost on navigation"
     tab.reload(wait_until="load")
     assert tab.evaluate(scheme) == "slate", "the dark palette was not remembered on reload"
@@ -206,7 +196,6 @@ def wait_for_drawings(tab: Any, which: str, where: str) -> None:
             f"""() => {{ const d = ({DRAWINGS})();
                 return d.length > 0 && d.every((i) => i.src === i.{which} && i.complete
                                                       && i.width > 0); }}""",
-            timeout=10_000,
         )
     except Exception:  # noqa: BLE001 (report what is shown instead of the timeout)
         pytest.fail(f"{where}: figures not in their {which} drawing: {tab.evaluate(DRAWINGS)}")
@@ -234,13 +223,10 @@ def test_figures_follow_the_palette(
     tab.locator("label[title='Switch to the dark palette']").first.click()
     wait_for_drawings(tab, "dark", f"{first} after switching to the dark palette")
     link_to(tab, ".md-footer__link--next", second, first).click()
-    tab.wait_for_function(
-        "(name) => location.pathname.endsWith('/' + name)", arg=second, timeout=10_000
-    )
+    tab.wait_for_function("(name) => location.pathname.endsWith('/' + name)", arg=second)
     tab.wait_for_function(
         "(name) => document.querySelector('article img[data-src-dark]') !== null",
         arg=second,
-        timeout=10_000,
     )
     wait_for_drawings(tab, "dark", f"{second} after navigation over {transport}")
     if transport == "http":
@@ -259,7 +245,7 @@ def test_figures_follow_the_palette(
     tab.on("request", lambda r: fetched.append(r.url))
     tab.reload(wait_until="load")
     wait_for_drawings(tab, "light", second)
-    tab.wait_for_timeout(300)
+    tab.wait_for_load_state("networkidle")  # whatever the page would fetch has been asked for
     assert not [u for u in fetched if u.endswith("-dark.svg")], fetched
     assert not errors, f"console errors: {errors}"
     tab.close()

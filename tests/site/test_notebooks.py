@@ -28,6 +28,8 @@ import yaml
 from sybil import Document
 from sybil.parsers.markdown import CodeBlockParser
 
+from helpers import PATIENCE
+
 pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -35,8 +37,8 @@ DOCS = ROOT / "docs"
 FOLDER = "notebooks"
 ARCHIVE = "rodrigues-notebooks.zip"
 FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
-#: A cell may run this long (the slowest example takes well under a second).
-CELL_TIMEOUT = 60
+#: A cell may run this long before it counts as hung (the slowest takes well under a second).
+CELL_TIMEOUT = int(PATIENCE)
 #: Kernels running at once.
 PARALLEL = 4
 
@@ -283,6 +285,7 @@ async def execute(path: Path, cwd: Path, slots: asyncio.Semaphore) -> Run:
             config=config,
             kernel_name="python3",
             timeout=CELL_TIMEOUT,
+            startup_timeout=CELL_TIMEOUT,  # a kernel starting on a busy machine, not hung
             # Errors are outputs, compared with the page's like any other output.
             allow_errors=True,
             resources={"metadata": {"path": str(cwd)}},

@@ -1,8 +1,8 @@
-"""The print version: print_page.html (print-site plugin) and the PDF printed from it.
+"""The print version: the book document (scripts/rodrigues_site/book.py) and the PDFs.
 
-The print page must hold every page of the nav in nav order, each with its math rendered,
-its equations numbered as on the page itself, its figures, and equation references that
-resolve inside the print page (print-site rewrites links ``page.html#id`` to ``#page-id``).
+The book must hold every page of the nav in nav order, each with its math rendered, its
+equations numbered as on the page itself, its figures, and equation references that resolve
+inside the book (links ``page.html#id`` become ``#page-id``).
 The PDFs are printed by ``scripts/rodrigues_site/print_pdf.py`` (what ``make pdf`` runs), once per module:
 the book (title page, contents with page numbers, bookmarks, metadata, tags) and one handout
 per chapter (its equation numbers beside their formulas, its address on every page).
@@ -22,8 +22,10 @@ from typing import Any
 import pytest
 import yaml
 
+from helpers import PATIENCE
+
 ROOT = Path(__file__).resolve().parents[2]
-PRINT_PAGE = "print_page.html"
+PRINT_PAGE = "the book"
 #: The book's page count must lie in this range. Measured: 141 A4 pages on 2026-12-17 for the
 #: twelve chapters, the API reference, cite and changelog, with the title page and contents. A range this wide still catches a
 #: print page that lost its chapters (a few pages) or that repeats them (hundreds more).
@@ -31,14 +33,23 @@ PDF_PAGES = (60, 400)
 
 
 def page_key(name: str) -> str:
-    """The id print-site gives a page's section: its URL without .html, / as -."""
+    """The id the book gives a page's section: its URL without .html, / as -."""
     key = name.lower().removesuffix(".html").replace("/", "-").strip("-")
     return key or "index"
 
 
-def sections(site: Any) -> dict[str, Any]:
-    """print-site's per-page <section class="print-page" id=KEY>, by KEY, in document order."""
-    root = site.page(PRINT_PAGE).root
+@pytest.fixture(scope="module")
+def book_page(site: Any, site_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Any:
+    """The book document made from the built site, parsed like the site's pages."""
+    folder = tmp_path_factory.mktemp("book")
+    book = importlib.import_module("rodrigues_site.book")
+    (folder / book.BOOK).write_text(book.book_html(site_dir), encoding="utf-8")
+    return type(site)(folder).page(book.BOOK)
+
+
+def sections(book_page: Any) -> dict[str, Any]:
+    """The book's per-page <section class="print-page" id=KEY>, by KEY, in document order."""
+    root = book_page.root
     return {
         s.attrs["id"]: s
         for s in root.iter()
@@ -47,11 +58,13 @@ def sections(site: Any) -> dict[str, Any]:
 
 
 def content_pages(site: Any, nav_order: list[str]) -> list[str]:
-    return [name for name in nav_order if name != PRINT_PAGE]
+    return list(nav_order)
 
 
-def test_print_page_has_every_page_in_nav_order(site: Any, nav_order: list[str]) -> None:
-    found = [key for key in sections(site) if not key.startswith("section-")]
+def test_print_page_has_every_page_in_nav_order(
+    site: Any, book_page: Any, nav_order: list[str]
+) -> None:
+    found = [key for key in sections(book_page) if not key.startswith("section-")]
     expected = [page_key(name) for name in content_pages(site, nav_order)]
     missing = [k for k in expected if k not in found]
     assert not missing, f"{PRINT_PAGE} lacks the pages {missing}"
@@ -59,8 +72,10 @@ def test_print_page_has_every_page_in_nav_order(site: Any, nav_order: list[str])
     assert order == expected, f"{PRINT_PAGE} has the pages in the order {order}, not {expected}"
 
 
-def test_print_page_math_and_numbers_match_the_pages(site: Any, nav_order: list[str]) -> None:
-    by_key = sections(site)
+def test_print_page_math_and_numbers_match_the_pages(
+    site: Any, book_page: Any, nav_order: list[str]
+) -> None:
+    by_key = sections(book_page)
     problems = []
     for name in content_pages(site, nav_order):
         section = by_key.get(page_key(name))
@@ -71,8 +86,7 @@ def test_print_page_math_and_numbers_match_the_pages(site: Any, nav_order: list[
         if left:
             problems.append(
                 f"{name}: {len(left)} math elements are raw TeX in the print page, e.g. "
-                f"{left[0].text().strip()[:60]!r}; the math hook's on_page_content must run "
-                "before print-site's (give it @event_priority(50) in scripts/rodrigues_site/hooks/katex.py)"
+                f"{left[0].text().strip()[:60]!r}"
             )
             continue
         want = len(article.find_all(cls="katex"))
@@ -99,8 +113,8 @@ def test_print_page_math_and_numbers_match_the_pages(site: Any, nav_order: list[
     assert not problems, f"{PRINT_PAGE}:\n" + "\n".join(problems)
 
 
-def test_print_page_equation_links_resolve_inside_it(site: Any) -> None:
-    page = site.page(PRINT_PAGE)
+def test_print_page_equation_links_resolve_inside_it(book_page: Any) -> None:
+    page = book_page
     refs = [e for e in page.root.iter() if e.tag == "a" and "eqref" in e.classes()]
     if not refs:
         pytest.fail(f"{PRINT_PAGE} holds no equation reference link at all")
@@ -115,8 +129,7 @@ def test_print_page_equation_links_resolve_inside_it(site: Any) -> None:
             label = ref.attrs.get("data-label", "")
             plain = "eq-" + label.removeprefix("eq:")
             hint = (
-                f" (the equation is there as id {plain!r}: print-site prefixes only h1-h6/li/sup "
-                "ids, not the equation's <div>)"
+                f" (the equation is there as id {plain!r}, unprefixed)"
                 if plain in page.ids
                 else ""
             )
@@ -171,7 +184,9 @@ def package_version() -> str:
 def poppler(tool: str, *args: str) -> str:
     if shutil.which(tool) is None:
         pytest.fail(f"{tool} is missing: `make browser` installs poppler-utils", pytrace=False)
-    proc = subprocess.run([tool, *args], capture_output=True, text=True, check=False, timeout=120)
+    proc = subprocess.run(
+        [tool, *args], capture_output=True, text=True, check=False, timeout=PATIENCE
+    )
     assert proc.returncode == 0, f"{tool} failed: {proc.stderr}"
     return proc.stdout
 
@@ -400,11 +415,11 @@ def test_pdf_contents_give_chapter_and_page_numbers(book: Pdf, chapters: list[Ch
     assert not problems, "contents:\n" + "\n".join(problems)
 
 
-def test_pdf_has_chapter_titles_and_equation_numbers(book: Pdf, site: Any) -> None:
+def test_pdf_has_chapter_titles_and_equation_numbers(book: Pdf, book_page: Any) -> None:
     text = "".join(book.pages)
     numbers = [
         e.attrs["data-number"]
-        for e in site.page(PRINT_PAGE).root.iter()
+        for e in book_page.root.iter()
         if "equation" in e.classes() and "data-number" in e.attrs
     ]
     assert numbers, f"{PRINT_PAGE} has no numbered equation"

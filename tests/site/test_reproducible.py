@@ -3,8 +3,8 @@
 The session build is compared with a second ``mkdocs build --strict`` into a fresh
 directory (started in the background when the first one ends, with a different ``PYTHONHASHSEED``,
 so that output depending on the clock or on the order of a ``set`` shows up). Measured on
-2026-12-14: the only difference was ``print_page.html``, where print-site 2.9's fuzzy
-matching of autorefs anchors iterates over a ``set``. Nothing is exempt: ``sitemap.xml``
+2026-12-14: the only difference was the print page of a print plugin (since replaced by
+the book PDF), whose fuzzy matching of anchors iterated over a ``set``. Nothing is exempt: ``sitemap.xml``
 carries dates only (builds straddling midnight are skipped, not failed) and
 ``sitemap.xml.gz`` is written with a fixed mtime by MkDocs.
 """
