@@ -65,13 +65,11 @@ class Part:
 
 
 def _nav_config(config: Path) -> list[Any]:
-    class Loader(yaml.SafeLoader):
-        pass
-
-    # Tags (!ENV, !!python/name) hold nothing the nav needs.
-    Loader.add_multi_constructor("", lambda loader, suffix, node: None)
-    Loader.add_multi_constructor("!", lambda loader, suffix, node: None)
-    data = yaml.load(config.read_text(encoding="utf-8"), Loader=Loader)
+    # A safe loader of its own, for which tags (!ENV, !!python/name) read as nothing.
+    loader: Any = type("NavLoader", (yaml.SafeLoader,), {})
+    loader.add_multi_constructor("", lambda loader, suffix, node: None)
+    loader.add_multi_constructor("!", lambda loader, suffix, node: None)
+    data = yaml.load(config.read_text(encoding="utf-8"), Loader=loader)
     nav = data.get("nav") if isinstance(data, dict) else None
     if not isinstance(nav, list):
         msg = f"{config} has no nav list"
