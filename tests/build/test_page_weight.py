@@ -11,6 +11,7 @@ import gzip
 import importlib
 import subprocess
 import sys
+from html.parser import HTMLParser
 from pathlib import Path
 from types import ModuleType
 
@@ -107,3 +108,55 @@ def test_refuses_a_folder_that_is_not_a_site(
         tool.main([str(tmp_path)])
     assert exit_info.value.code == 2
     assert "SITE_DIR must be a built site" in capsys.readouterr().err
+
+
+class StartTags(HTMLParser):
+    """Counts the elements of a page as written (each start tag, void ones included)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.count = 0
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.count += 1
+
+
+def elements_of(text: str) -> int:
+    parser = StartTags()
+    parser.feed(text)
+    parser.close()
+    return parser.count
+
+
+def test_timings_and_elements_against_the_404_page(site: Path) -> None:
+    """One run loads the pages and the 404 page; every ratio is the page's value over the
+    404 page's, and the element count is the page's own (its scripts add none)."""
+    (site / "404.html").write_text(
+        "<!doctype html><html><head><title>404</title><link rel='icon' href='data:,'>"
+        "</head><body><h1>Not found</h1></body></html>",
+        encoding="utf-8",
+    )
+    done = run_tool(str(site), "--page", "index.html", "--repeat", "2")
+    assert done.returncode == 0, done.stderr
+    timing = done.stdout.split("\n\n")[-2:]
+    assert "the median of 2 per page" in timing[0]
+    assert "against 404.html, measured in the same run" in timing[0]
+    rows = {line.split()[0]: line.split() for line in timing[1].splitlines()[2:]}
+    assert set(rows) == {"index.html"}, "the baseline is measured but listed only if asked"
+    _, megabytes, elements, interactive, load, x_mb, x_elements, x_interactive, x_load = rows[
+        "index.html"
+    ]
+    loaded = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
+    assert megabytes == f"{sum((site / name).stat().st_size for name in loaded) / 1e6:.3f}"
+    assert int(elements) == elements_of((site / "index.html").read_text("utf-8"))
+    assert 0 < float(interactive) <= float(load)
+    base_elements = elements_of((site / "404.html").read_text("utf-8"))
+    assert float(x_elements) == pytest.approx(int(elements) / base_elements, abs=0.006)
+    for ratio in (x_mb, x_interactive, x_load):
+        assert float(ratio) > 0
+    # The 404 page asked for, it is its own baseline: every ratio 1.
+    done = run_tool(str(site), "--page", "404.html")
+    assert done.returncode == 0, done.stderr
+    row = done.stdout.split("\n\n")[-1].splitlines()[2].split()
+    assert row[0] == "404.html"
+    assert row[5:] == ["1.00"] * 4
