@@ -21,8 +21,8 @@ server that compresses; woff2 fonts do not shrink). ``--detail PAGE`` lists that
 responses one by one.
 
 Then a second table: each page's bytes, its number of elements once loaded, and its time to
-DOM-interactive and to the load event (from the browser's navigation timing, so the waits
-above do not count), each also as a ratio to the ``--baseline`` page (the site's 404 page by
+DOM-interactive, to the load event and to the first paint of content (from the browser's
+navigation and paint timing, so the waits above do not count), each also as a ratio to the ``--baseline`` page (the site's 404 page by
 default: Material's page with no content to speak of), which is measured in the same run.
 Timings on a shared machine are noisy; the ratios are what compares. With ``--repeat N``
 every page is loaded N times, in N rounds over all pages, and the median of each is shown. With ``--max-mb``, the exit status is 1 when a page (other than the
@@ -69,6 +69,8 @@ TIMING_JS = """() => {
   return {
     elements: document.getElementsByTagName("*").length,
     interactive: nav.domInteractive - nav.startTime,
+    paint: (performance.getEntriesByName("first-contentful-paint")[0] || {startTime: 0})
+      .startTime,
     load: nav.loadEventEnd - nav.startTime,
   };
 }"""
@@ -92,6 +94,8 @@ class Weight:
     elements: int = 0
     interactive: float = 0.0
     load: float = 0.0
+    #: Seconds to the first paint of content (text or image): what a reader first sees.
+    paint: float = 0.0
 
     @property
     def total(self) -> int:
@@ -142,6 +146,7 @@ def measure(browser: Any, origin: str, page_path: str) -> Weight:
         weight.elements = int(timing["elements"])
         weight.interactive = float(timing["interactive"]) / 1000
         weight.load = float(timing["load"]) / 1000
+        weight.paint = float(timing["paint"]) / 1000
         for response in seen:
             try:
                 body = response.body()
@@ -208,6 +213,7 @@ def median_weight(runs: list[Weight]) -> Weight:
         first.elements,
         statistics.median(run.interactive for run in runs),
         statistics.median(run.load for run in runs),
+        statistics.median(run.paint for run in runs),
     )
 
 
@@ -216,7 +222,7 @@ def timing_table(weights: list[Weight], baseline: Weight | None, repeat: int) ->
     width = max(len("page"), *(len(w.page) for w in weights))
     head = (
         f"{'page':<{width}} {'MB':>7} {'elements':>8} {'inter s':>7} {'load s':>7}"
-        f" {'xMB':>6} {'xelem':>6} {'xinter':>6} {'xload':>6}"
+        f" {'paint s':>7} {'xMB':>6} {'xelem':>6} {'xinter':>6} {'xload':>6} {'xpaint':>6}"
     )
     what = "the median of" if repeat > 1 else "one load of"
     against = f"against {baseline.page}, measured in the same run" if baseline else "no baseline"
@@ -233,11 +239,11 @@ def timing_table(weights: list[Weight], baseline: Weight | None, repeat: int) ->
 
     for w in sorted(weights, key=lambda w: w.interactive, reverse=True):
         row = f"{w.page:<{width}} {mb(w.total):>7} {w.elements:>8} {w.interactive:>7.2f}"
-        row += f" {w.load:>7.2f}"
+        row += f" {w.load:>7.2f} {w.paint:>7.2f}"
         if baseline is not None:
             row += f" {ratio(w.total, baseline.total)} {ratio(w.elements, baseline.elements)}"
             row += f" {ratio(w.interactive, baseline.interactive)}"
-            row += f" {ratio(w.load, baseline.load)}"
+            row += f" {ratio(w.load, baseline.load)} {ratio(w.paint, baseline.paint)}"
         lines.append(row)
     return "\n".join(lines)
 

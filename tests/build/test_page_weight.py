@@ -143,20 +143,20 @@ def test_timings_and_elements_against_the_404_page(site: Path) -> None:
     assert "against 404.html, measured in the same run" in timing[0]
     rows = {line.split()[0]: line.split() for line in timing[1].splitlines()[2:]}
     assert set(rows) == {"index.html"}, "the baseline is measured but listed only if asked"
-    _, megabytes, elements, interactive, load, x_mb, x_elements, x_interactive, x_load = rows[
-        "index.html"
-    ]
+    _, megabytes, elements, interactive, load, paint, *ratios = rows["index.html"]
+    x_mb, x_elements, x_interactive, x_load, x_paint = ratios
     loaded = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
     assert megabytes == f"{sum((site / name).stat().st_size for name in loaded) / 1e6:.3f}"
     assert int(elements) == elements_of((site / "index.html").read_text("utf-8"))
     assert 0 < float(interactive) <= float(load)
+    assert float(paint) > 0
     base_elements = elements_of((site / "404.html").read_text("utf-8"))
     assert float(x_elements) == pytest.approx(int(elements) / base_elements, abs=0.006)
-    for ratio in (x_mb, x_interactive, x_load):
+    for ratio in (x_mb, x_interactive, x_load, x_paint):
         assert float(ratio) > 0
     # The 404 page asked for, it is its own baseline: every ratio 1.
     done = run_tool(str(site), "--page", "404.html")
     assert done.returncode == 0, done.stderr
     row = done.stdout.split("\n\n")[-1].splitlines()[2].split()
     assert row[0] == "404.html"
-    assert row[5:] == ["1.00"] * 4
+    assert row[6:] == ["1.00"] * 5
