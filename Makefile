@@ -22,7 +22,8 @@ help:
 	@echo "make test    install what the tests need and run the whole test suite"
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the site as a book, site/rodrigues.pdf, and each chapter as site/NAME.pdf"
-	@echo "make weight  build the site, then measure what Chromium downloads for each page"
+	@echo "make weight  build the site, then measure what Chromium downloads for each page and how"
+	@echo "             fast it opens, as ratios to the 404 page (REPEAT=N: the median of N loads)"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"
 	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
@@ -66,9 +67,10 @@ test: env browser
 pdf: build browser
 	$(RUN) python -m rodrigues_site.print_pdf site
 
-# Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip.
+# Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip;
+# elements, time to DOM-interactive, load and first paint, each as a ratio to the 404 page.
 weight: build browser
-	$(RUN) python -m rodrigues_site.page_weight site
+	$(RUN) python -m rodrigues_site.page_weight site --repeat $(or $(REPEAT),1)
 
 rehearse: env browser
 	$(RUN) pytest tests/build/test_mike_rehearsal.py
