@@ -23,7 +23,8 @@ help:
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the site with its PDFs: the book site/rodrigues.pdf, each chapter site/NAME.pdf"
 	@echo "             (with its problem sheet, site/NAME-exercises.pdf, and site/solutions.pdf)"
-	@echo "make weight  build the site, then measure what Chromium downloads for each page"
+	@echo "make weight  build the site, then measure what Chromium downloads for each page and how"
+	@echo "             fast it opens, as ratios to the 404 page (REPEAT=N: the median of N loads)"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"
 	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
@@ -69,9 +70,10 @@ test: env browser
 pdf: env browser
 	RODRIGUES_PDF=1 $(RUN) mkdocs build --strict
 
-# Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip.
+# Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip;
+# elements, time to DOM-interactive, load and first paint, each as a ratio to the 404 page.
 weight: build browser
-	$(RUN) python -m rodrigues_site.page_weight site
+	$(RUN) python -m rodrigues_site.page_weight site --repeat $(or $(REPEAT),1)
 
 rehearse: env browser
 	$(RUN) pytest tests/build/test_mike_rehearsal.py

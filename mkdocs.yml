@@ -63,14 +63,15 @@ nav:
       - convergence.md
       - floating-point.md
       - inverse.md
-      - performance.md
   - exercises.md
   - solutions.md
   - teaching.md
   - original-derivation.md
-  - Appendix: appendix.md
+  - Appendix:
+      - appendix.md
   - notation.md
   - references.md
+  - performance.md
   - API reference:
       - api/index.md
       - api/cross.md
@@ -128,14 +129,6 @@ plugins:
             show_symbol_type_heading: true
             show_symbol_type_toc: true
             filters: ["!^_"]
-  - print-site:
-      add_to_navigation: true
-      print_page_title: "The whole site, for print"
-      add_table_of_contents: true
-      add_cover_page: false
-      enumerate_headings: false
-      enumerate_figures: false
-      path_to_pdf: ""
 
 hooks:
   - scripts/hooks/katex.py
@@ -146,7 +139,6 @@ hooks:
   - scripts/hooks/notebooks.py
   - scripts/hooks/sitemap_root.py
   - scripts/hooks/site_address.py
-  - scripts/hooks/print_page.py
   - scripts/hooks/search_math.py
   - scripts/hooks/citations.py
   - scripts/hooks/pdfs.py

@@ -395,7 +395,7 @@ def badge(difficulty: str) -> str:
     )
 
 
-# Before plugins that copy page HTML (print-site saves each page for the print page).
+# Early among the page hooks, so that later ones see the finished HTML.
 @event_priority(55)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     """Number the page's exercises and chapter sections, and link ``\\exref``."""

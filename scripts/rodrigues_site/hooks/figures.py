@@ -342,7 +342,7 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     return nav
 
 
-# Before plugins that copy page HTML (print-site saves each page for the print page).
+# Early among the page hooks, so that later ones see the finished HTML.
 @event_priority(50)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     """Number the page's figures, add the download links, link ``\\figref``."""

@@ -98,6 +98,7 @@ class Implementation:
 @dataclass
 class State:
     chapters: dict[str, str] = field(default_factory=dict)  # src_uri -> chapter number
+    pages: list[Page] = field(default_factory=list)  # the nav's pages, in order
     equations: dict[str, Equation] = field(default_factory=dict)
     implementations: dict[str, list[Implementation]] = field(default_factory=dict)
     renderer: Renderer | None = None
@@ -307,6 +308,7 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     STATE.equations.clear()
     STATE.implementations.clear()
     chapters = chapter_numbers(nav)
+    STATE.pages = list(nav.pages)
     for page in nav.pages:
         if page.file.src_uri not in chapters:
             continue  # a page made by a plugin (the print page) is not a chapter
@@ -395,7 +397,7 @@ def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> st
     return markdown
 
 
-# Before plugins that copy page HTML (print-site saves each page for the print page).
+# Early among the page hooks, so that later ones see the finished HTML.
 @event_priority(60)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     """Render the page's math, number its displays and link its equation references."""
@@ -481,8 +483,10 @@ def _equation_html(
         href = get_relative_url(equation.page_url, page.url) + "#" + target
         return (
             f'<div class="equation equation-restated" data-label="{equation.label}">{body}'
-            f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
-            f'<span class="equation-tools"><a class="equation-permalink" href="{href}" '
+            f'<span class="equation-number-narrow" aria-hidden="true" data-search-exclude>'
+            f"({number})</span>"
+            f'<span class="equation-tools" data-search-exclude>'
+            f'<a class="equation-permalink" href="{href}" '
             f'title="Equation ({number}) where it is derived">where ({number}) is derived'
             f"</a></span></div>"
         )
@@ -497,8 +501,10 @@ def _equation_html(
         f'data-number="{number}">{body}'
         # Shown instead of KaTeX's tag on narrow screens, where a wide formula scrolls
         # and would hide a tag at its right end.
-        f'<span class="equation-number-narrow" aria-hidden="true">({number})</span>'
-        f'<span class="equation-tools">{code}'
+        f'<span class="equation-number-narrow" aria-hidden="true" data-search-exclude>'
+        f"({number})</span>"
+        # The number and the tools repeat the formula's own tag: not for search previews.
+        f'<span class="equation-tools" data-search-exclude>{code}'
         f'<a class="equation-permalink" href="#{target}" '
         f'aria-label="Link to equation ({number})" title="Link to equation ({number})">#</a>'
         f'<button type="button" class="equation-copy" data-tex="{source}" '
@@ -538,6 +544,21 @@ def _link_eqrefs(text: str, page: Page) -> str:
 def _excerpt(tex: str) -> str:
     flat = " ".join(tex.split())
     return flat if len(flat) <= 80 else flat[:77] + "..."
+
+
+def on_env(env: Any, config: Any, files: Files) -> Any:
+    """Every numbered page's title carries its number, as its H1 does: the sidebar, the
+    footer's previous and next links and the browser's title show it.
+
+    Here, once every page is rendered and before any is written: each page's sidebar lists
+    every other page's title.
+    """
+    for page in STATE.pages:
+        number = STATE.chapters.get(page.file.src_uri)
+        title = page.title
+        if number is not None and title and not title.startswith(f"{number} "):
+            page.title = f"{number} {title}"
+    return env
 
 
 def on_post_build(config: Any) -> None:

@@ -61,7 +61,7 @@ def link_documents(site: Path, documents: list[print_pdf.Document]) -> int:
     return count
 
 
-# After every other post-build step, print-site's print page and its mending included.
+# After every other post-build step: the pages it prints are final.
 @event_priority(-200)
 def on_post_build(config: Any) -> None:
     if str(config["extra"].get("pdf")).lower() in ("", "0", "false", "no", "none"):
