@@ -188,19 +188,38 @@ def same_page_eqrefs(site: Any, nav_order: list[str]) -> tuple[str, list[str]]:
     pytest.fail("no page links two of its own equations")
 
 
+EMPTY_SITEMAP = (
+    '<?xml version="1.0" encoding="UTF-8"?>'
+    '<urlset xmlns="http://www.sitemaps.org/schemas/sitemap/0.9"></urlset>'
+)
 BACKGROUND = "(id) => getComputedStyle(document.getElementById(id)).backgroundColor"
 
 
-@pytest.mark.parametrize("transport", ["http", "file"])
+ON_SCREEN = """(id) => {
+    const r = document.getElementById(id).getBoundingClientRect();
+    const header = document.querySelector(".md-header").getBoundingClientRect().bottom;
+    return r.top >= header - 1 && r.bottom <= window.innerHeight;
+}"""
+
+
+@pytest.mark.parametrize("transport", ["http", "http-elsewhere", "file"])
 def test_equation_link_on_the_same_page_marks_its_target(
-    light: Any, server: Any, site: Any, nav_order: list[str], transport: str
+    browser: Any, server: Any, site: Any, nav_order: list[str], transport: str
 ) -> None:
     """A click on (6.2) on chapter 6 highlights (6.2) as a link from another page does; a
     second click moves the highlight (over http Material reaches the anchor by pushState,
-    which the browser's :target does not follow)."""
+    which the browser's :target does not follow). "http-elsewhere" is the site served from
+    an address its sitemap does not name (site_url unset or another host): instant navigation
+    is then off, and there the link used to scroll without any highlight."""
     page, targets = same_page_eqrefs(site, nav_order)
-    url = server.url(page) if transport == "http" else server.file_url(page)
-    tab, errors = open_page(light, url)
+    url = server.file_url(page) if transport == "file" else server.url(page)
+    context = browser.new_context(color_scheme="light", viewport={"width": 1280, "height": 900})
+    # a ceiling for conditions on a machine whose cores are busy, not a delay
+    context.set_default_timeout(120_000)
+    if transport == "http-elsewhere":
+        # a sitemap naming none of the pages served: Material leaves every click to the browser
+        context.route("**/sitemap.xml", lambda route: route.fulfill(body=EMPTY_SITEMAP))
+    tab, errors = open_page(context, url)
     plain = tab.evaluate(BACKGROUND, targets[0])
     for target in targets:
         tab.evaluate("() => document.querySelectorAll('[data-test-click]')"
@@ -208,8 +227,7 @@ def test_equation_link_on_the_same_page_marks_its_target(
         link = link_to(tab, "a.eqref", f"#{target}", page)
         link.scroll_into_view_if_needed()
         link.click()
-        where = f"{page} over {transport}: click on #{target}"
-        assert_equation_on_screen(tab, target, where)
+        tab.wait_for_function(ON_SCREEN, arg=target)
         tab.wait_for_function(
             f"([id, plain]) => ({BACKGROUND})(id) !== plain", arg=[target, plain]
         )
@@ -224,7 +242,7 @@ def test_equation_link_on_the_same_page_marks_its_target(
     )
     assert tab.evaluate(BACKGROUND, targets[0]) == marked
     assert not errors, f"{page}: console errors {errors}"
-    tab.close()
+    context.close()
 
 
 def test_palette_toggle_persists(light: Any, server: Any, nav_order: list[str]) -> None:
