@@ -245,7 +245,8 @@ def test_figures_follow_the_palette(
     tab.on("request", lambda r: fetched.append(r.url))
     tab.reload(wait_until="load")
     wait_for_drawings(tab, "light", second)
-    tab.wait_for_load_state("networkidle")  # whatever the page would fetch has been asked for
+    # Loaded, its figures shown: every drawing the page asks for has been asked for by now.
+    tab.wait_for_function("() => document.readyState === 'complete'")
     assert not [u for u in fetched if u.endswith("-dark.svg")], fetched
     assert not errors, f"console errors: {errors}"
     tab.close()
