@@ -565,30 +565,6 @@ def test_geometry_3d_view_box_is_the_box_of_its_drawing() -> None:
         assert aspect[0] / aspect[1] == pytest.approx(spans[0] / spans[1], rel=1e-12)
 
 
-def test_math_text_layouts_are_shared_once_and_change_no_byte(
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    from matplotlib import mathtext
-
-    from rodrigues_site.figures import style
-    from rodrigues_site.figures.build import render
-
-    assert style.SHARED_MATHTEXT  # the matplotlib of the lock file has the cache to share
-    original = style._ORIGINAL["_parse_cached"]
-    # Matplotlib's own parsing: log-axis tick labels and labels in math text.
-    monkeypatch.setattr(mathtext.MathTextParser, "_parse_cached", original)
-    monkeypatch.setitem(style._ORIGINAL, "_parse_cached", None)
-    alone = style.svg_bytes(render("cancellation")[0])
-    # Shared again from matplotlib's method: installed once, the original kept for undoing it.
-    assert style._share_mathtext_layouts() is True
-    installed = mathtext.MathTextParser.__dict__["_parse_cached"]
-    assert installed is not original
-    assert style._ORIGINAL["_parse_cached"] is original
-    assert style._share_mathtext_layouts() is True
-    assert mathtext.MathTextParser.__dict__["_parse_cached"] is installed
-    assert style.svg_bytes(render("cancellation")[0]) == alone
-
-
 NUMBER_RE = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)")
 #: Attributes whose numbers compact_svg rounds; every other attribute must be unchanged.
 ROUNDED = {"d", "x", "y", "width", "height", "transform"}

@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Any
 
 from material.plugins.search.plugin import Parser, SearchPlugin
-from matplotlib import mathtext
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -59,24 +58,4 @@ def test_search_exclude_still_stops_at_a_nested_element_of_the_same_tag() -> Non
     )
 
 
-def test_matplotlib_math_text_parse_is_the_one_shared() -> None:
-    # scripts/rodrigues_site/figures/style.py shares matplotlib 3.11's per-parser cache of parsed math text
-    # across parsers, which is right only while a parse depends on its arguments and the
-    # parser's output type alone.
-    cached = mathtext.MathTextParser.__dict__["_parse_cached"]
-    assert hasattr(cached, "cache_info") or getattr(cached, "_rodrigues_shared", False)
-    from rodrigues_site.figures import style
-
-    original = style._ORIGINAL["_parse_cached"].__wrapped__
-    changed = (
-        "matplotlib changed MathTextParser.{}: re-check that _parse_cached's result depends "
-        "only on its arguments and self._output_type (scripts/rodrigues_site/figures/style.py, "
-        "_share_mathtext_layouts), then update this hash and the pin in pyproject.toml"
-    )
-    assert source_hash(original) == "7605873e8047620d", changed.format("_parse_cached")
-    assert source_hash(mathtext.MathTextParser.parse) == "d49fa84cdacdce61", changed.format(
-        "parse"
-    )
-    assert source_hash(mathtext.MathTextParser.__init__) == "8e26321113a8d403", changed.format(
-        "__init__"
     )

@@ -37,10 +37,9 @@ from __future__ import annotations
 
 import colorsys
 import contextlib
-import functools
 import io
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -50,7 +49,6 @@ mpl.use("Agg")
 
 import matplotlib.pyplot as plt
 from cycler import cycler
-from matplotlib import mathtext
 from matplotlib.figure import Figure
 
 if TYPE_CHECKING:
@@ -243,51 +241,6 @@ def palette(name: str) -> Iterator[None]:
     finally:
         INK, INK_FAINT, _drawing, params = saved
         RCPARAMS.update(params)
-
-
-def _share_mathtext_layouts() -> bool:
-    """Let every renderer reuse the layout of a math string parsed by any other one.
-
-    Matplotlib caches parsed math text per parser, in a cache of 50 entries, and every
-    renderer (one for the layout pass, one for drawing, per figure) has its own parser: the
-    site's figures, with about 110 distinct strings (log-axis tick labels are math text),
-    parse each one four times, and parsing is about half of the time spent writing SVG.
-    The layout of a string depends only on its arguments and the parser's output type, so
-    one cache keyed on those gives identical drawings (the tests compare rebuilds byte for
-    byte) at a quarter of the parsing. Only the private method ``_parse_cached`` is
-    replaced; if a matplotlib version does not have it as an ``lru_cache``, nothing is done.
-    Matplotlib offers no supported way to share the cache: ``pyproject.toml`` pins the
-    versions this was checked on, and ``tests/build/test_upstream.py`` fails when the method changes.
-    """
-    parser = mathtext.MathTextParser
-    current = parser.__dict__.get("_parse_cached")
-    if getattr(current, "_rodrigues_shared", False):
-        return True
-    inner: Callable[..., Any] | None = getattr(current, "__wrapped__", None)
-    if inner is None or not hasattr(current, "cache_info"):
-        return False
-    parse = inner
-
-    @functools.lru_cache(maxsize=1024)
-    def shared(output_type: str, s: str, dpi: float, prop: Any, *rest: Any) -> Any:
-        return parse(_PARSERS[output_type], s, dpi, prop, *rest)
-
-    def parse_cached(self: Any, s: str, dpi: float, prop: Any, *rest: Any) -> Any:
-        _PARSERS.setdefault(self._output_type, self)
-        return shared(self._output_type, s, dpi, prop, *rest)
-
-    parse_cached._rodrigues_shared = True  # type: ignore[attr-defined]
-    _ORIGINAL["_parse_cached"] = current
-    parser._parse_cached = parse_cached  # type: ignore[attr-defined]  # private: not in the stubs
-    return True
-
-
-#: One parser per output type, the one whose method parses for all (see above).
-_PARSERS: dict[str, Any] = {}
-#: Matplotlib's own method, replaced (kept for the test that the drawings are unchanged).
-_ORIGINAL: dict[str, Any] = {}
-#: Whether the math-text layouts are shared (False only on an unexpected matplotlib).
-SHARED_MATHTEXT = _share_mathtext_layouts()
 
 
 def cycle(i: int) -> str:
