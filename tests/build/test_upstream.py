@@ -56,6 +56,3 @@ def test_search_exclude_still_stops_at_a_nested_element_of_the_same_tag() -> Non
         "data-search-exclude, nested spans included: scripts/rodrigues_site/hooks/search_math.py can mark "
         "each KaTeX formula's MathML and HTML that way instead of swapping page.content"
     )
-
-
-    )
