@@ -141,6 +141,24 @@ def test_registry_has_the_published_names_each_in_its_module() -> None:
         assert function.__module__ == f"rodrigues_site.figures.{name.replace('-', '_')}", name
 
 
+def test_registry_refuses_a_second_figure_of_the_same_name() -> None:
+    from rodrigues_site.figures import FIGURES, register
+
+    first = FIGURES["power-cycle"]
+
+    def impostor() -> Any:
+        raise AssertionError("never drawn")
+
+    second = re.escape(f"{impostor.__module__}.{impostor.__qualname__}")
+    refused = (
+        r"^figure name 'power-cycle' must be registered once; it is already registered by "
+        rf"rodrigues_site\.figures\.power_cycle\.power_cycle, and {second} registers it again$"
+    )
+    with pytest.raises(ValueError, match=refused):
+        register("power-cycle")(impostor)
+    assert FIGURES["power-cycle"] is first  # the first one stays the figure
+
+
 def test_every_figure_is_written_as_svg_and_csv(built: Path) -> None:
     manifest = json.loads((built / "manifest.json").read_text())
     assert manifest["failed"] == {}

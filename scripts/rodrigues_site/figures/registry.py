@@ -26,11 +26,20 @@ FIGURES: dict[str, FigureFunction] = {}
 
 
 def register(name: str) -> Callable[[FigureFunction], FigureFunction]:
-    """Record ``function`` as the figure called ``name`` (a file name without extension)."""
+    """Record ``function`` as the figure called ``name`` (a file name without extension).
+
+    A second figure of the same name is refused (a ``ValueError`` naming both functions):
+    the name is the figure's file on the site, so two figures would overwrite each other.
+    """
 
     def decorate(function: FigureFunction) -> FigureFunction:
         if name in FIGURES:
-            msg = f"figure name {name!r} is registered twice"
+            first = FIGURES[name]
+            msg = (
+                f"figure name {name!r} must be registered once; it is already registered by "
+                f"{first.__module__}.{first.__qualname__}, and "
+                f"{function.__module__}.{function.__qualname__} registers it again"
+            )
             raise ValueError(msg)
         FIGURES[name] = function
         return function
