@@ -1,4 +1,5 @@
-# The linters of the test suite (tests/test_quality.py, tests/test_release.py), run on commit.
+# The linters of the test suite (tests/build/test_quality.py, tests/build/test_release.py),
+# run on commit.
 # Every hook is local and runs the tool from the project's environment, so a commit is checked
 # by exactly the versions in uv.lock, offline: run `make env` once, then `pre-commit install`.
 repos:
