@@ -359,16 +359,15 @@ def _book(target: str) -> str:
         if exercise.section != section and exercise.section:
             parts.append(_excluded(exercise.section))
         section = exercise.section
-        # Material's search leaves out the section of a heading marked so: no search preview
-        # shows a solution (marking the solution's element instead would not hold, see
-        # search_math.py).
+        # No search preview shows a solution: the search hook (search_math.py) cuts every
+        # element marked data-search-exclude out whole, nested equations included.
         parts.append(
             f"### Solution to Exercise {exercise.number}{exercise.title} "
             f"{{#{exercise.label} .exercise-solution data-search-exclude}}"
         )
         parts.append(f"Back to \\exref{{{exercise.label}}}, its statement and hint.")
         parts.append(
-            '<div class="exercise-solution-text" markdown>\n\n'
+            '<div class="exercise-solution-text" data-search-exclude markdown>\n\n'
             f"{STATE.solutions.get(exercise.label, '')}\n\n</div>"
         )
     return "\n\n".join(parts)
