@@ -892,8 +892,8 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
     # the link to this view, and reopening it
     href = tab.get_attribute(f"#{figure} .ix-permalink", "href") or ""
     assert href.endswith(f"#{figure}"), f"{where}: the link {href} has no anchor"
-    tab.wait_for_function("(id) => location.hash === '#' + id", arg=figure)
-    assert tab.evaluate("() => location.href") == href
+    # The address is written once the controls rest (controls.js debounces replaceState).
+    tab.wait_for_function("(want) => location.href === want", arg=href)
     shown = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
     tab.close()
     if (palette == "light") != (width == 390):

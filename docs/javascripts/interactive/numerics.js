@@ -188,6 +188,8 @@
     return [re, im];
   }
 
+  const R1_IS_X = 2 ** -26;
+
   // |r_M(i x)| for M = nmax, or for every M = 0..nmax (error.py's _remainder_moduli), x >= 0.
   function remainderModuli(x, nmax, every) {
     const [mx, ex] = frexp(x);
@@ -196,11 +198,14 @@
     const sHalf = Math.sin(0.5 * x);
     let accRe = twoProd(2.0 * sHalf, sHalf);
     let accIm = [-Math.sin(x), 0.0];
+    // |r_1(ix)| = 2 sin(x/2) is x to rounding below 2^-26 (error.py's _R1_IS_X): x/2 would
+    // lose the last bit of a subnormal x.
+    const r1 = x < R1_IS_X ? x : 2.0 * Math.abs(sHalf);
     const out = every ? new Array(nmax + 1).fill(NaN) : null;
     if (every) {
       out[0] = 1.0;
       if (nmax >= 1) {
-        out[1] = 2.0 * Math.abs(sHalf);
+        out[1] = r1;
       }
     }
     const store = [[a, bigE]];
@@ -233,7 +238,7 @@
         return 1.0;
       }
       if (nmax === 1) {
-        return 2.0 * Math.abs(sHalf);
+        return r1;
       }
       if (x <= nmax) {
         const [tailRe, tailIm] = tailFactor(x, nmax);
