@@ -64,11 +64,11 @@ nav:
       - floating-point.md
       - inverse.md
   - exercises.md
-  - solutions.md
-  - teaching.md
   - original-derivation.md
   - Appendix:
       - appendix.md
+  - solutions.md
+  - teaching.md
   - notation.md
   - references.md
   - performance.md
