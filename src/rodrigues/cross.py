@@ -120,7 +120,7 @@ def vee(K: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     ValueError
         If ``K`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative
         or not finite, or if some matrix is farther from skew-symmetric than the tolerance
-        (the message gives the measured $\max |K + K^T|$, the tolerance and the batch index).
+        (the message gives the computed $\max |K + K^T|$, the tolerance and the batch index).
 
     Notes
     -----

@@ -129,7 +129,7 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     ValueError
         If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative
         or above ``MAX_ATOL`` ($1/2$), or if some matrix is not a rotation within ``atol``:
-        the message gives the measured $\max |R^T R - I|$ or $\det R$ and the batch index.
+        the message gives the computed $\max |R^T R - I|$ or $\det R$ and the batch index.
 
     Notes
     -----
