@@ -104,6 +104,23 @@ class Build:
         return (self.site / name).read_text(encoding="utf-8")
 
 
+def mkdocs_config(hooks: Sequence[Path], extensions: Sequence[object], **settings: object) -> str:
+    """The ``mkdocs.yml`` of a throwaway project that uses ``hooks`` (hook files) and the
+    Markdown ``extensions`` (names, or {name: options}), with ``settings`` added or replaced
+    (``theme={"name": "material"}``, ``extra={...}``, ...)."""
+    import yaml  # the build's dependency: only the tests of the build call this
+
+    config: dict[str, object] = {
+        "site_name": "hook test",
+        "use_directory_urls": False,
+        "strict": True,
+        "theme": {"name": "mkdocs"},
+        "markdown_extensions": list(extensions),
+        "hooks": [hook.as_posix() for hook in hooks],
+    }
+    return yaml.safe_dump(config | settings, sort_keys=False)
+
+
 def build_site(
     project: Path,
     config: str,

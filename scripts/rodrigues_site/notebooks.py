@@ -51,6 +51,8 @@ from pathlib import Path
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
+from rodrigues_site.labels import EQREF_RE, EXREF_RE, FIGREF_RE, LABEL_RE, RESTATE_RE
+from rodrigues_site.labels import anchor as target_anchor
 from rodrigues_site.paths import ROOT
 from rodrigues_site.self_checks import CHECK_SOURCE, CHECKS, TAG
 
@@ -77,9 +79,6 @@ LIST_RE = re.compile(r"^([-*+]|\d+\.)[ \t]")
 HINT = "Hint"
 SOLUTION = "Solution"
 MACRO_RE = re.compile(r'^\s*"(?P<name>\\\\[A-Za-z]+)":\s*"(?P<body>(?:[^"\\]|\\.)*)",?\s*$')
-EQREF_RE = re.compile(r"\\eqref\{(?P<label>[^}]*)\}")
-FIGREF_RE = re.compile(r"\\figref\{(?P<id>[^}]*)\}")
-EXREF_RE = re.compile(r"\\exref\{(?P<label>[^}]*)\}")
 # [text][rodrigues.module.name]: a mkdocstrings cross-reference.
 AUTOREF_RE = re.compile(r"\[(?P<text>[^\]]+)\]\[(?P<id>[^\]]*)\]")
 # [text](target): an inline link (no nested brackets in the site's prose).
@@ -91,7 +90,6 @@ NOT_PROSE_RE = re.compile(r"^(<|!!!|\?\?\?|\||[-*+][ \t]|\d+\.[ \t]|>|\[\^)")
 BOLD_LEAD_RE = re.compile(r"^\*\*[^*]+\*\*")
 # An admonition's first line; ??? makes it a folded one (pymdownx.details).
 ADMONITION_RE = re.compile(r'^(?P<marker>\?\?\?\+?|!!!)[ \t]+[\w-]+(?:[ \t]+"(?P<title>[^"]*)")?')
-LABEL_RE = re.compile(r"\\(?:label|restate)\{(?P<label>eq:[^}]*)\}")
 # A paragraph that ends a sentence (and so may end a section's short text).
 SENTENCE_END_RE = re.compile(r"[.!?][)*_\s]*$")
 #: At most this many blocks of a section's opening make its short text.
@@ -332,21 +330,21 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
         if found is None:
             return m.group(0)
         number, page = found
-        return linked(f"({number})", links.url(page, "eq-" + m["label"].split(":", 1)[1]))
+        return linked(f"({number})", links.url(page, target_anchor("equation", m["label"])))
 
     def figref(m: re.Match[str]) -> str:
-        found = links.figures.get(m["id"])
+        found = links.figures.get(m["label"])
         if found is None:
             return "the figure"
         number, page = found
-        return linked(f"Figure {number}", links.url(page, m["id"]))
+        return linked(f"Figure {number}", links.url(page, target_anchor("figure", m["label"])))
 
     def exref(m: re.Match[str]) -> str:
         found = links.exercises.get(m["label"])
         if found is None:
             return "the exercise"
         number, _, page = found
-        return linked(f"Exercise {number}", links.url(page, m["label"]))
+        return linked(f"Exercise {number}", links.url(page, target_anchor("exercise", m["label"])))
 
     def autoref(m: re.Match[str]) -> str:
         page = links.api.get(m["id"])
@@ -386,7 +384,7 @@ def display(tex: str, links: Links, table: Mapping[str, str]) -> str:
         found = links.equations.get(m["label"])
         return f"\\text{{({found[0]})}}" if found else m.group(0)
 
-    tex = EQREF_RE.sub(number, LABEL_RE.sub(tag, tex))
+    tex = EQREF_RE.sub(number, RESTATE_RE.sub(tag, LABEL_RE.sub(tag, tex)))
     return expand_macros(tex, table)
 
 

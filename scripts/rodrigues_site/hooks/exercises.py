@@ -11,7 +11,8 @@ One job: the exercises. An exercise is a heading whose text starts with the word
   ``nav`` order, and numbered per chapter, ``chapter.index``. An exercise belongs to the chapter
   named by the ``data-chapter`` of the section (level-2 heading) it sits in, else to the
   chapter of its own page, numbered by ``site_rules.chapter_numbers`` (as the math hook does).
-  The anchor is the label (``#ex-hat-commutator``), never the number.
+  The anchor is the label (``#ex-hat-commutator``), never the number. The exercises go into
+  the registry of labels (:mod:`rodrigues_site.labels`), which every hook reads.
 * ``on_page_content``: each exercise heading gets ``Exercise 2.1`` in place of the word
   ``Exercise`` and a badge with its difficulty, and so does its entry in the table of
   contents; a section heading with ``data-chapter`` gets the chapter's number;
@@ -24,14 +25,15 @@ place a link "Solution" goes to the solutions book, which gets every solution, u
 heading "Solution to Exercise 2.1 (...)" with the exercise's label as its id, a link back to
 the exercise, and the solution's text; its headings are marked ``data-search-exclude``
 (Material's search leaves their sections out, so no search preview gives an answer away). A
-display labelled inside a solution is published on the solutions book (the math hook's link
-targets are moved there); its old anchor on the exercises page stays, at the exercise's link
-to the solution. Each chapter section names its chapter's page (``data-chapter-page``), for
-the print of the section as that chapter's problem sheet.
+display labelled inside a solution is published on the solutions book (its page in the
+registry of labels is moved there); its old anchor on the exercises page stays, at the
+exercise's link to the solution. Each chapter section names its chapter's page
+(``data-chapter-page``), for the print of the section as that chapter's problem sheet.
 
 Warnings (so that ``mkdocs build --strict`` fails): an exercise without an ``ex-`` label or
 without a difficulty 1, 2 or 3, a duplicate label, a ``data-chapter`` that names no numbered
-page, an exercise on an unnumbered page outside such a section, an ``\exref`` to no exercise;
+page, an exercise on an unnumbered page outside such a section, an ``\exref`` to no exercise
+(once, naming every page that uses it);
 with a solutions book, an exercise without a hint or a solution, and a ``solutions_of`` that
 names no page with exercises.
 """
@@ -43,7 +45,7 @@ import logging
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from mkdocs.plugins import event_priority
 from mkdocs.structure.files import Files
@@ -54,12 +56,11 @@ from mkdocs.utils import get_relative_url
 from mkdocs.utils.meta import get_data
 
 from rodrigues_site.hooks import katex
-from rodrigues_site.hooks.site_rules import (
-    FENCE_RE,
-    chapter_numbers,
-    page_source,
-    sub_outside_code,
-)
+from rodrigues_site.hooks.site_rules import FENCE_RE, page_source
+from rodrigues_site.labels import EXERCISE_LABEL_RE as LABEL_RE
+from rodrigues_site.labels import LABEL_RE as EQUATION_LABEL_RE
+from rodrigues_site.labels import REGISTRY, Target
+from rodrigues_site.labels import anchor as target_anchor
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.exercises")
 
@@ -70,8 +71,6 @@ LEVELS = {"1": "routine", "2": "standard", "3": "challenging"}
 HEADING_RE = re.compile(r"^(#{2,6})[ \t]+(.*?)[ \t]*(?:\{:?([^}]*)\})?[ \t]*$", re.MULTILINE)
 ID_ATTR_RE = re.compile(r"(?:^|\s)#([A-Za-z][\w.:-]*)")
 KEY_ATTR_RE = re.compile(r"""(?:^|\s)([\w-]+)=(?:"([^"]*)"|'([^']*)'|(\S+))""")
-LABEL_RE = re.compile(r"^ex-[a-z0-9]+(?:-[a-z0-9]+)*$")
-EXREF_RE = re.compile(r"\\exref\{([^}]*)\}")
 HEADING_HTML_RE = re.compile(
     r'<(h[2-6])\b(?P<attrs>[^>]*)\bid="(?P<id>[^"]*)"(?P<rest>[^>]*)>(?P<body>.*?)</\1>',
     re.DOTALL,
@@ -86,12 +85,10 @@ SOLUTIONS_OF = "solutions_of"
 
 
 @dataclass
-class Exercise:
-    label: str
-    number: str
-    difficulty: str
-    page_url: str
-    src_uri: str
+class Exercise(Target):
+    """An exercise, in the registry of labels (:mod:`rodrigues_site.labels`)."""
+
+    difficulty: str = ""
     #: The heading's text after the word ``Exercise``: `` (the commutator)``.
     title: str = ""
     #: The chapter section's heading line in the source (``## ... {data-chapter=...}``).
@@ -112,7 +109,6 @@ class Block:
 
 @dataclass
 class State:
-    exercises: dict[str, Exercise] = field(default_factory=dict)
     #: The chapter number each ``data-chapter`` section heading shows, by page and heading
     #: id when the heading gives one, else by page and heading text (the id is the toc's).
     sections: dict[tuple[str, str], str] = field(default_factory=dict)
@@ -127,6 +123,12 @@ class State:
     solutions: dict[str, str] = field(default_factory=dict)
     #: The equation anchors that moved from a page to its book, by exercise label.
     moved: dict[str, list[str]] = field(default_factory=dict)
+
+    @property
+    def exercises(self) -> dict[str, Exercise]:
+        """The site's exercises by label: the registry's (:mod:`rodrigues_site.labels`)."""
+        # Only this hook puts exercises there, and only as Exercise.
+        return cast("dict[str, Exercise]", REGISTRY.targets["exercise"])
 
 
 STATE = State()
@@ -192,10 +194,9 @@ def _squash(text: str) -> str:
 
 def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     """Number every exercise of the site, so that ``\\exref`` works across pages."""
-    STATE.exercises.clear()
     STATE.sections.clear()
     STATE.sections_by_title.clear()
-    STATE.chapters = chapter_numbers(nav)
+    STATE.chapters = REGISTRY.start(nav)
     pages = {page.file.src_uri: page for page in nav.pages}
     STATE.chapter_urls = {n: pages[u].url for u, n in STATE.chapters.items() if n is not None}
     counts: dict[str, int] = {}
@@ -260,9 +261,9 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
             STATE.exercises[anchor] = Exercise(
                 anchor,
                 f"{chapter}.{counts[chapter]}",
-                difficulty,
                 page.url,
                 uri,
+                difficulty=difficulty,
                 title=WORD_RE.sub("", text, count=1),
                 section=section_line,
             )
@@ -304,12 +305,13 @@ def _collect_books(pages: dict[str, Page]) -> None:
                 continue
             STATE.solutions[block.label] = block.body
             for display in katex.SOURCE_DISPLAY_RE.finditer(FENCE_RE.sub("", block.body)):
-                for label in katex.LABEL_RE.findall(display.group(1)):
-                    equation = katex.STATE.equations.get(label)
-                    # The math hook links every \eqref to the page the display is shown on.
+                for label in EQUATION_LABEL_RE.findall(display.group(1)):
+                    equation = REGISTRY.targets["equation"].get(label)
+                    # Every \eqref links to the page the display is shown on.
                     if equation is not None and equation.src_uri == target:
                         equation.page_url = book.url
-                        STATE.moved.setdefault(block.label, []).append(katex.anchor(label))
+                        moved = target_anchor("equation", label)
+                        STATE.moved.setdefault(block.label, []).append(moved)
 
 
 def _register_section(book_uri: str, exercise: Exercise) -> None:
@@ -463,19 +465,10 @@ def _retitle(items: Any, titles: dict[str, str]) -> None:
         _retitle(item.children, titles)
 
 
-def _link_exrefs(text: str, page: Page) -> str:
-    def link(match: re.Match[str]) -> str:
-        label = match.group(1)
-        exercise = STATE.exercises.get(label)
-        if exercise is None:
-            log.warning("%s: \\exref{%s}: no such exercise", page.file.src_uri, label)
-            return '<span class="exref exref-missing">Exercise ??</span>'
-        if exercise.page_url == page.url:
-            href = "#" + label
-        else:
-            href = get_relative_url(exercise.page_url, page.url) + "#" + label
-        return (
-            f'<a class="exref" href="{href}" data-label="{label}">Exercise {exercise.number}</a>'
-        )
+#: A reference to an exercise, found and not found.
+EXREF_LINK = '<a class="exref" href="{href}" data-label="{label}">Exercise {number}</a>'
+EXREF_MISSING = '<span class="exref exref-missing">Exercise ??</span>'
 
-    return sub_outside_code(EXREF_RE, link, text)
+
+def _link_exrefs(text: str, page: Page) -> str:
+    return REGISTRY.link("exercise", text, page, found=EXREF_LINK, missing=EXREF_MISSING)

@@ -22,7 +22,8 @@ One job: the figures. In order of the build's events:
   changes.
 * ``on_nav``: the figures of every page are collected from the Markdown sources in ``nav``
   order (``<figure ... id="fig-NAME">``), and numbered per chapter, ``chapter.index``, with
-  the chapter numbers of ``site_rules.chapter_numbers`` (the math hook's too); a figure
+  the chapter numbers of ``site_rules.chapter_numbers`` (the math hook's too), into the
+  registry of labels (:mod:`rodrigues_site.labels`), which every hook reads; a figure
   on an unnumbered page is numbered ``1, 2, ...`` without a chapter. A figure shown on several
   pages (the home page reuses one) keeps the number of its first numbered page everywhere.
 * ``on_page_content``: each figure's caption gets ``Figure 8.1:`` in front and the links
@@ -34,7 +35,8 @@ One job: the figures. In order of the build's events:
   of ``docs/javascripts/interactive/``) has no image: it is numbered and captioned the same
   way, without download links.
 
-Warnings (so that ``mkdocs build --strict`` fails): a ``\figref`` to no figure, a figure whose
+Warnings (so that ``mkdocs build --strict`` fails): a ``\figref`` to no figure (once, naming
+every page that uses it), a figure whose
 image was not built (or is not under ``figures/``), a figure with no or empty alt text, a
 figure with no caption or no ``fig-`` id, a duplicate id on one page, a failed figure build.
 """
@@ -61,15 +63,9 @@ from mkdocs.plugins import event_priority
 from mkdocs.structure.files import File, Files
 from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
-from mkdocs.utils import get_relative_url
 
-from rodrigues_site.hooks.site_rules import (
-    FENCE_RE,
-    chapter_numbers,
-    download_link,
-    page_source,
-    sub_outside_code,
-)
+from rodrigues_site.hooks.site_rules import FENCE_RE, download_link, page_source
+from rodrigues_site.labels import REGISTRY, Target
 from rodrigues_site.paths import ROOT
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.figures")
@@ -109,26 +105,23 @@ SRC_RE = re.compile(r"""\bsrc\s*=\s*(["'])(?P<src>.*?)\1""", re.DOTALL | re.IGNO
 #: An interactive figure (docs/javascripts/interactive/): it has a caption but no image.
 INTERACTIVE_RE = re.compile(r"""\bdata-interactive\s*=""", re.IGNORECASE)
 CAPTION_RE = re.compile(r"(<figcaption\b[^>]*>)(.*?)(</figcaption>)", re.DOTALL | re.IGNORECASE)
-FIGREF_RE = re.compile(r"\\figref\{([^}]*)\}")
 
-
-@dataclass
-class Figure:
-    """A figure of the site: its id, its number and the page that owns the number."""
-
-    id: str
-    number: str
-    page_url: str
-    src_uri: str
+#: A figure of the site, in the registry of labels (:mod:`rodrigues_site.labels`): its id
+#: (the label), its number and the page that owns the number.
+Figure = Target
 
 
 @dataclass
 class State:
     #: The figures on the site: name -> its files in the cache, by kind (FILE_KINDS).
     built: dict[str, dict[str, Path]] = field(default_factory=dict)
-    figures: dict[str, Figure] = field(default_factory=dict)
     #: How many times the figures were actually built (not taken from the cache).
     builds: int = 0
+
+    @property
+    def figures(self) -> dict[str, Figure]:
+        """The site's figures by id: the registry's (:mod:`rodrigues_site.labels`)."""
+        return REGISTRY.targets["figure"]
 
 
 STATE = State()
@@ -316,8 +309,7 @@ def figure_ids(markdown: str) -> list[str]:
 
 def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     """Number every figure of the site, so that references work across pages."""
-    STATE.figures.clear()
-    chapters = chapter_numbers(nav)
+    chapters = REGISTRY.start(nav)
     pages = {page.file.src_uri: page for page in nav.pages}
     shown: dict[str, list[str]] = {}
     for uri in chapters:
@@ -450,17 +442,10 @@ def _figure_name(img_attrs: str) -> str | None:
     return file.removesuffix(".svg")
 
 
-def _link_figrefs(text: str, page: Page) -> str:
-    def link(match: re.Match[str]) -> str:
-        fig_id = match.group(1).strip()
-        figure = STATE.figures.get(fig_id)
-        if figure is None:
-            log.warning("%s: \\figref{%s}: no such figure", page.file.src_uri, fig_id)
-            return '<span class="figref figref-missing">Figure ??</span>'
-        if figure.page_url == page.url:
-            href = f"#{fig_id}"
-        else:
-            href = f"{get_relative_url(figure.page_url, page.url)}#{fig_id}"
-        return f'<a class="figref" href="{href}">Figure {figure.number}</a>'
+#: A reference to a figure, found and not found.
+FIGREF_LINK = '<a class="figref" href="{href}">Figure {number}</a>'
+FIGREF_MISSING = '<span class="figref figref-missing">Figure ??</span>'
 
-    return sub_outside_code(FIGREF_RE, link, text)
+
+def _link_figrefs(text: str, page: Page) -> str:
+    return REGISTRY.link("figure", text, page, found=FIGREF_LINK, missing=FIGREF_MISSING)

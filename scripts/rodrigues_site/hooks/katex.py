@@ -3,9 +3,10 @@ r"""MkDocs hook: math rendered at build time by KaTeX, equations numbered by cha
 One job: turn the math that ``pymdownx.arithmatex`` (generic mode) leaves in each page into
 KaTeX HTML, so that pages carry no math JavaScript at all.
 
-* Chapters are numbered in ``nav`` order (``site_rules.chapter_numbers``, shared with the figure
-  and exercise hooks); a page whose front matter says ``unnumbered: true``
-  takes no number. The H1 of a numbered page gets its number.
+* Chapters are numbered in ``nav`` order (``site_rules.chapter_numbers``, once per build, by
+  the registry of labels, :mod:`rodrigues_site.labels`, which the figure and exercise hooks
+  share); a page whose front matter says ``unnumbered: true`` takes no number. The H1 of a
+  numbered page gets its number. The equations' labels and numbers go into that registry.
 * Every display equation holds exactly one ``\label{eq:name}``; it is numbered
   ``chapter.index`` in page order, and its anchor is ``#eq-name``, made from the label and
   never from the number, so links survive renumbering. On any page a display may instead
@@ -14,7 +15,8 @@ KaTeX HTML, so that pages carry no math JavaScript at all.
 * ``\eqref{eq:name}`` in prose becomes a link that shows the number, across pages; inside
   math it becomes the number as text.
 * A TeX error, a display with no label, a duplicate or unknown label is a warning, so
-  ``mkdocs build --strict`` fails on it.
+  ``mkdocs build --strict`` fails on it; an unknown label once, at ``on_env``, naming every
+  page that uses it.
 
 KaTeX runs in one persistent node process per build (``katex_server.js`` beside this module): each page
 sends all its math in one request. The KaTeX stylesheet and fonts and the iframe-worker shim
@@ -51,7 +53,9 @@ from mkdocs.structure.nav import Navigation
 from mkdocs.structure.pages import Page
 from mkdocs.utils import get_relative_url
 
-from rodrigues_site.hooks.site_rules import FENCE_RE, chapter_numbers, sub_outside_code
+from rodrigues_site.hooks.site_rules import FENCE_RE
+from rodrigues_site.labels import EQREF_RE, LABEL_RE, REGISTRY, RESTATE_RE, Target
+from rodrigues_site.labels import anchor as target_anchor
 from rodrigues_site.paths import ROOT
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.katex")
@@ -71,20 +75,13 @@ SHIM = "assets/javascripts/iframe-worker-shim.js"
 # What arithmatex (generic mode) emits for inline and display math.
 INLINE_RE = re.compile(r'<span class="arithmatex">\\\((.*?)\\\)</span>', re.DOTALL)
 DISPLAY_RE = re.compile(r'<div class="arithmatex">\\\[(.*?)\\\]</div>', re.DOTALL)
-LABEL_RE = re.compile(r"\\label\{(eq:[A-Za-z0-9:_.-]+)\}")
-RESTATE_RE = re.compile(r"\\restate\{(eq:[A-Za-z0-9:_.-]+)\}")
-EQREF_RE = re.compile(r"\\eqref\{([^}]*)\}")
 # Display math in the Markdown source, once fenced code is removed.
 SOURCE_DISPLAY_RE = re.compile(r"\$\$(.+?)\$\$", re.DOTALL)
 H1_RE = re.compile(r"(<h1\b[^>]*>)", re.DOTALL)
 
 
-@dataclass
-class Equation:
-    label: str
-    number: str
-    page_url: str
-    src_uri: str
+#: An equation of the site, in the registry of labels (:mod:`rodrigues_site.labels`).
+Equation = Target
 
 
 @dataclass
@@ -99,10 +96,14 @@ class Implementation:
 class State:
     chapters: dict[str, str] = field(default_factory=dict)  # src_uri -> chapter number
     pages: list[Page] = field(default_factory=list)  # the nav's pages, in order
-    equations: dict[str, Equation] = field(default_factory=dict)
     implementations: dict[str, list[Implementation]] = field(default_factory=dict)
     renderer: Renderer | None = None
     cache: RenderCache | None = None
+
+    @property
+    def equations(self) -> dict[str, Equation]:
+        """The site's equations by label: the registry's (:mod:`rodrigues_site.labels`)."""
+        return REGISTRY.targets["equation"]
 
 
 STATE = State()
@@ -272,7 +273,7 @@ def _close() -> None:
 
 def anchor(label: str) -> str:
     """The HTML id of an equation: its label with the ``eq:`` prefix as ``eq-``."""
-    return "eq-" + label.removeprefix("eq:").replace(":", "-")
+    return target_anchor("equation", label)
 
 
 # ---------------------------------------------------------------------------------------
@@ -305,9 +306,8 @@ def on_files(files: Files, config: Any) -> Files:
 def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
     """Number the chapters in nav order and every labelled display equation in them."""
     STATE.chapters.clear()
-    STATE.equations.clear()
     STATE.implementations.clear()
-    chapters = chapter_numbers(nav)
+    chapters = REGISTRY.start(nav)
     STATE.pages = list(nav.pages)
     for page in nav.pages:
         if page.file.src_uri not in chapters:
@@ -419,10 +419,10 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
                 _excerpt(tex),
             )
         name = (labels or restated or [None])[0]
-        if name is not None:
+        if name is not None and restated:
+            equation = REGISTRY.get("equation", name, where, r"\restate")
+        elif name is not None:
             equation = STATE.equations.get(name)
-            if equation is None and restated:
-                log.warning("%s: \\restate{%s}: no such equation", where, name)
         tex = LABEL_RE.sub("", RESTATE_RE.sub("", tex))
         tex = _eqref_in_math(tex, where)
         if equation is not None:
@@ -516,29 +516,21 @@ def _equation_html(
 
 def _eqref_in_math(tex: str, where: str) -> str:
     def number(match: re.Match[str]) -> str:
-        equation = STATE.equations.get(match.group(1))
+        equation = REGISTRY.get("equation", match.group("label"), where)
         if equation is None:
-            log.warning("%s: \\eqref{%s}: no such equation", where, match.group(1))
             return r"\text{(??)}"
         return rf"\text{{({equation.number})}}"
 
     return EQREF_RE.sub(number, tex)
 
 
-def _link_eqrefs(text: str, page: Page) -> str:
-    def link(match: re.Match[str]) -> str:
-        label = match.group(1)
-        equation = STATE.equations.get(label)
-        if equation is None:
-            log.warning("%s: \\eqref{%s}: no such equation", page.file.src_uri, label)
-            return '<span class="eqref eqref-missing">(??)</span>'
-        href = get_relative_url(equation.page_url, page.url)
-        href = ("" if href in (".", "./") else href) + "#" + anchor(label)
-        if equation.page_url == page.url:
-            href = "#" + anchor(label)
-        return f'<a class="eqref" href="{href}" data-label="{label}">({equation.number})</a>'
+#: A reference to an equation, found and not found.
+EQREF_LINK = '<a class="eqref" href="{href}" data-label="{label}">({number})</a>'
+EQREF_MISSING = '<span class="eqref eqref-missing">(??)</span>'
 
-    return sub_outside_code(EQREF_RE, link, text)
+
+def _link_eqrefs(text: str, page: Page) -> str:
+    return REGISTRY.link("equation", text, page, found=EQREF_LINK, missing=EQREF_MISSING)
 
 
 def _excerpt(tex: str) -> str:
@@ -551,8 +543,9 @@ def on_env(env: Any, config: Any, files: Files) -> Any:
     footer's previous and next links and the browser's title show it.
 
     Here, once every page is rendered and before any is written: each page's sidebar lists
-    every other page's title.
+    every other page's title. The unknown labels of the build are reported here too, once.
     """
+    REGISTRY.report()
     for page in STATE.pages:
         number = STATE.chapters.get(page.file.src_uri)
         title = page.title

@@ -2,10 +2,11 @@
 
 One job: the notebooks (made by ``scripts/rodrigues_site/notebooks.py`` from the chapter's Markdown).
 
-* ``on_page_content`` (after the math and figure hooks): the page's equation and figure
-  numbers and the API reference's anchors are collected from its HTML, for the notebooks'
-  links; a numbered chapter whose source holds a ``pycon`` session gets, below its H1, links
-  to its notebook and to the archive of all of them.
+* ``on_page_content`` (after the math and figure hooks): the API reference's anchors are
+  collected from its HTML, for the notebooks' links (the numbers of equations, figures and
+  exercises come from the registry of labels, :mod:`rodrigues_site.labels`); a numbered
+  chapter whose source holds a ``pycon`` session gets, below its H1, links to its notebook
+  and to the archive of all of them.
 * ``on_post_build``: the library's wheel is built (hatchling, the project's build backend,
   which stamps a fixed date), then each chapter's notebook, and the zip of all notebooks with
   the wheel; all under ``notebooks/`` in the site.
@@ -34,24 +35,17 @@ from mkdocs.utils.meta import get_data
 from rodrigues_site import notebooks
 from rodrigues_site.hooks import exercises
 from rodrigues_site.hooks.site_rules import download_link, page_source
+from rodrigues_site.labels import REGISTRY
 from rodrigues_site.paths import ROOT
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.notebooks")
 
-EQUATION_RE = re.compile(r'<div class="equation" id="eq-[^"]*" data-label="([^"]+)" '
-                         r'data-number="([^"]+)"')  # fmt: skip
-FIGURE_RE = re.compile(
-    r'<figure\b[^>]*\bid="(fig-[^"]+)"[^>]*>.*?<span class="figure-number">Figure ([^:<]+):',
-    re.DOTALL,
-)
 API_ID_RE = re.compile(r'\bid="(rodrigues(?:\.[A-Za-z_][A-Za-z0-9_]*)+)"')
 H1_END_RE = re.compile(r"</h1>")
 
 
 @dataclass
 class State:
-    equations: dict[str, tuple[str, str]] = field(default_factory=dict)
-    figures: dict[str, tuple[str, str]] = field(default_factory=dict)
     api: dict[str, str] = field(default_factory=dict)
     chapters: list[notebooks.Chapter] = field(default_factory=list)
 
@@ -81,10 +75,6 @@ def _anchors(toc: Any) -> list[str]:
 
 @event_priority(-50)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
-    for label, number in EQUATION_RE.findall(html_text):
-        STATE.equations.setdefault(label, (number, page.url))
-    for fig_id, number in FIGURE_RE.findall(html_text):
-        STATE.figures.setdefault(fig_id, (number.strip(), page.url))
     if page.file.src_uri.startswith("api/"):
         for identifier in API_ID_RE.findall(html_text):
             STATE.api.setdefault(identifier, page.url)
@@ -152,8 +142,8 @@ def on_post_build(config: Any) -> None:
     books = exercises.STATE.books
     links = notebooks.Links(
         site_url=config["site_url"] or "",
-        equations=STATE.equations,
-        figures=STATE.figures,
+        equations=REGISTRY.numbers("equation"),
+        figures=REGISTRY.numbers("figure"),
         api=STATE.api,
         exercises={k: (e.number, e.difficulty, e.page_url) for k, e in numbered.items()},
         solutions={k: books[e.src_uri].url for k, e in numbered.items() if e.src_uri in books},

@@ -43,7 +43,8 @@ from mkdocs.utils import get_relative_url
 from mkdocs.utils.meta import get_data
 
 from rodrigues_site import notebooks
-from rodrigues_site.hooks.site_rules import FENCE_RE, chapter_numbers, download_link
+from rodrigues_site.hooks.site_rules import FENCE_RE, download_link
+from rodrigues_site.labels import REGISTRY
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.teaching")
 
@@ -171,7 +172,7 @@ def on_nav(nav: Navigation, config: Any, files: Files) -> Navigation:
         STATE.data = {}
         return nav
     STATE.data = load(config["docs_dir"])
-    numbers = chapter_numbers(nav)
+    numbers = REGISTRY.start(nav)
     for page in nav.pages:
         path = Path(page.file.abs_src_path or "")
         if page.file.generated_by or not path.is_file():
