@@ -58,24 +58,12 @@ def angle_recovery() -> tuple[Figure, Table]:
         by_arccos, by_log, reference = _recover(angles)
         arccos_error = relative_errors(by_arccos, reference)
         log_error = relative_errors(by_log, reference)
-        ax.loglog(
-            DISTANCES,
-            np.maximum(arccos_error, FLOOR),
-            linestyle="none",
-            marker="o",
-            markersize=4,
-            color=style.VERMILION,
-            label=r"$\arccos((\mathrm{tr}\,R - 1)/2)$",
-        )
-        ax.loglog(
-            DISTANCES,
-            np.maximum(log_error, FLOOR),
-            linestyle="none",
-            marker="s",
-            markersize=3.5,
-            color=style.BLUE,
-            label=r"rodrigues.log (atan2)",
-        )
+        by_trace = np.maximum(arccos_error, FLOOR)
+        label = r"$\arccos((\mathrm{tr}\,R - 1)/2)$"
+        style.points(ax.loglog, DISTANCES, by_trace, style.VERMILION, size=4, label=label)
+        by_atan2 = np.maximum(log_error, FLOOR)
+        label = "rodrigues.log (atan2)"
+        style.points(ax.loglog, DISTANCES, by_atan2, style.BLUE, marker="s", size=3.5, label=label)
         eps = float(np.finfo(np.float64).eps)
         ax.axhline(eps, color=style.INK, linestyle=":", linewidth=1.2)
         ax.set_xlabel(r"$\phi$" if near == "0" else r"$\pi - \phi$")

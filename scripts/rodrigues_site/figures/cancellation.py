@@ -46,25 +46,14 @@ def cancellation() -> tuple[Figure, Table]:
     }
 
     fig, ax = style.new_figure()
-    ax.loglog(
-        ANGLES,
-        naive_error,
-        linestyle="none",
-        marker="o",
-        markersize=3.5,
-        color=style.VERMILION,
-        label=r"$1 - \cos\phi$",
+    style.points(
+        ax.loglog, ANGLES, naive_error, style.VERMILION, size=3.5, label=r"$1 - \cos\phi$"
     )
     # Errors of exactly zero (a correctly rounded result equal to the reference) cannot sit
     # on a log axis; they do not occur here since the reference is not a float64 number.
-    ax.loglog(
-        ANGLES,
-        half_angle_error,
-        linestyle="none",
-        marker="s",
-        markersize=3.5,
-        color=style.BLUE,
-        label=r"$2\sin^2(\phi/2)$",
+    label = r"$2\sin^2(\phi/2)$"
+    style.points(
+        ax.loglog, ANGLES, half_angle_error, style.BLUE, marker="s", size=3.5, label=label
     )
     guide = eps / ANGLES**2
     shown = guide <= 2.0

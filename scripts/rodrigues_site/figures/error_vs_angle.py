@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from rodrigues.error import lagrange_bound, truncation_error
-from rodrigues_site.figures import style
-from rodrigues_site.figures.measure import AXIS, FLOOR, summed_error
+from rodrigues_site.figures import error_curves, style
+from rodrigues_site.figures.measure import AXIS, summed_error
 from rodrigues_site.figures.registry import Table, register
 
 #: The numbers of terms, one curve each.
@@ -28,13 +27,7 @@ MEASURED = slice(None, None, 6)
 
 @register("error-vs-angle")
 def error_vs_angle() -> tuple[Figure, Table]:
-    data: dict[str, list[float]] = {
-        "terms": [],
-        "phi": [],
-        "truncation_error_spectral": [],
-        "lagrange_bound": [],
-        "float64_summed_error_spectral": [],
-    }
+    data = error_curves.table("terms", "phi")
     fig, ax = style.new_figure(height=4.6)
     # The float64 sums, all numbers of terms at each measured angle: one high-precision
     # reference per angle (rows: angles, columns: TERMS).
@@ -45,23 +38,10 @@ def error_vs_angle() -> tuple[Figure, Table]:
         bound = np.asarray(lagrange_bound(ANGLES, n), dtype=float)
         measured = np.full(ANGLES.shape, np.nan)
         measured[MEASURED] = sums[:, i]
-        ax.loglog(ANGLES, exact, color=colour, label=f"$N = {n}$")
-        ax.loglog(ANGLES, bound, color=colour, linestyle=(0, (4, 2.5)), linewidth=1.4)
-        ax.loglog(
-            ANGLES[MEASURED],
-            np.maximum(measured[MEASURED], FLOOR),
-            linestyle="none",
-            marker="o",
-            markersize=4.5,
-            markerfacecolor="none",
-            markeredgewidth=1.2,
-            color=colour,
-        )
-        data["terms"] += [n] * len(ANGLES)
-        data["phi"] += ANGLES.tolist()
-        data["truncation_error_spectral"] += exact.tolist()
-        data["lagrange_bound"] += bound.tolist()
-        data["float64_summed_error_spectral"] += measured.tolist()
+        curve, measured_at = (ANGLES, exact, bound), (ANGLES[MEASURED], measured[MEASURED])
+        error_curves.draw(ax.loglog, curve, measured_at, colour, f"$N = {n}$")
+        where = {"terms": [n] * len(ANGLES), "phi": ANGLES.tolist()}
+        error_curves.record(data, where, (exact, bound, measured))
     eps = float(np.finfo(np.float64).eps)
     ax.axhline(eps, color=style.INK, linestyle=":", linewidth=1.2)
     ax.text(ANGLES[0] * 1.2, eps * 2.0, r"$\varepsilon$", ha="left", va="bottom", fontsize=13)
@@ -70,20 +50,5 @@ def error_vs_angle() -> tuple[Figure, Table]:
     ax.set_xlabel(r"angle $\phi$")
     ax.set_ylabel(r"$\|e^{\phi[\mathbf{n}]_\times} - S_N\|_2$")
     ax.legend(loc="upper left")
-    kinds = [
-        Line2D([], [], color=style.INK, label="exact error"),
-        Line2D(
-            [], [], color=style.INK, linestyle=(0, (4, 2.5)), linewidth=1.4, label=r"$\phi^N/N!$"
-        ),
-        Line2D(
-            [],
-            [],
-            color=style.INK,
-            linestyle="none",
-            marker="o",
-            markerfacecolor="none",
-            label="float64 sum",
-        ),
-    ]
-    fig.legend(handles=kinds, loc="outside upper center", ncols=3)
+    error_curves.legend_of_kinds(fig, r"$\phi^N/N!$")
     return fig, data

@@ -17,6 +17,8 @@ remedies, all compositions of library calls, stay near $\varepsilon$:
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -106,35 +108,14 @@ def float64_hump() -> tuple[Figure, Table]:
         label=r"$\varepsilon \max_k \phi^k/k!$",
     )
     marks = slice(None, None, 4)
-    ax.semilogy(
-        ANGLES[marks],
-        np.maximum(reduced, FLOOR)[marks],
-        linestyle="none",
-        marker="o",
-        markersize=5,
-        markerfacecolor="none",
-        markeredgewidth=1.3,
-        color=style.BLUE,
-        label=r"angle reduced to $(-\pi, \pi]$ first",
+    shapes: tuple[tuple[list[float], str, dict[str, Any], str], ...] = (
+        (reduced, style.BLUE, {"size": 5, "hollow": 1.3}, r"angle reduced to $(-\pi, \pi]$ first"),
+        (squared, style.GREEN, {"marker": "s"}, "scaling and squaring"),
+        (closed, style.ORANGE, {"marker": "^", "size": 5}, r"Rodrigues' formula, $\tt exp$"),
     )
-    ax.semilogy(
-        ANGLES[marks],
-        np.maximum(squared, FLOOR)[marks],
-        linestyle="none",
-        marker="s",
-        markersize=4.5,
-        color=style.GREEN,
-        label="scaling and squaring",
-    )
-    ax.semilogy(
-        ANGLES[marks],
-        np.maximum(closed, FLOOR)[marks],
-        linestyle="none",
-        marker="^",
-        markersize=5,
-        color=style.ORANGE,
-        label=r"Rodrigues' formula, $\tt exp$",
-    )
+    for method, colour, shape, label in shapes:
+        floored = np.maximum(method, FLOOR)[marks]
+        style.points(ax.semilogy, ANGLES[marks], floored, colour, label=label, **shape)
     ax.axhline(eps, color=style.INK, linestyle=":", linewidth=1.2)
     ax.text(ANGLES[-1], eps / 2.5, r"$\varepsilon$", ha="right", va="top", fontsize=13)
     ax.set_xlim(0.0, ANGLES[-1] + 0.5)

@@ -67,6 +67,11 @@ def _arrow(ax: Any, tail: Any, head: Any, colour: str, width: float = 2.4, **kw:
     )
 
 
+def _label(ax: Any, at: Any, text: str, size: float, colour: str) -> None:
+    """``text`` at the point ``at``, in the text colour of ``colour``."""
+    ax.text(*at, text, fontsize=size, color=style.text_colour(colour))
+
+
 def _frame(ax: Any) -> None:
     ax.view_init(elev=ELEVATION, azim=AZIMUTH)
     ax.set_axis_off()
@@ -133,18 +138,8 @@ def geometry_3d() -> tuple[Figure, Table]:
         _arrow(ax, zero, n, style.INK, width=2.0)
         _arrow(ax, zero, v, style.BLUE)
         _arrow(ax, zero, turned, style.VERMILION)
-        ax.text(
-            *(v + np.array([0.0, -0.12, 0.06])),
-            r"$\mathbf{v}$",
-            fontsize=16,
-            color=style.text_colour(style.BLUE),
-        )
-        ax.text(
-            *(turned + np.array([0.0, 0.08, 0.04])),
-            r"$\mathbf{v}'$",
-            fontsize=16,
-            color=style.text_colour(style.VERMILION),
-        )
+        _label(ax, v + np.array([0.0, -0.12, 0.06]), r"$\mathbf{v}$", 16, style.BLUE)
+        _label(ax, turned + np.array([0.0, 0.08, 0.04]), r"$\mathbf{v}'$", 16, style.VERMILION)
     left.text(*(n + np.array([-0.05, 0.12, -0.05])), r"$\mathbf{n}$", fontsize=16)
 
     _arrow(left, zero, along, style.GREEN, width=2.2)
@@ -152,40 +147,26 @@ def geometry_3d() -> tuple[Figure, Table]:
     _arrow(left, along, turned, style.ORANGE, width=2.2, linestyle=(0, (3, 2)))
     # n x v = n x v_perp: v_perp turned a quarter turn in the plane P.
     _arrow(left, along, along + n_cross_v, style.SKY, width=1.8)
-    left.text(
-        *(along + 0.75 * n_cross_v + np.array([0.0, 0.0, -0.22])),
+    _label(
+        left,
+        along + 0.75 * n_cross_v + np.array([0.0, 0.0, -0.22]),
         r"$\mathbf{n}\times\mathbf{v}$",
-        fontsize=13,
-        color=style.text_colour(style.SKY),
+        13,
+        style.SKY,
     )
     rim = orbit[int(0.62 * len(orbit))]
     left.text(*(rim + np.array([0.0, 0.0, -0.22])), "$P$", fontsize=14)
     left.plot(arc[:, 0], arc[:, 1], arc[:, 2], color=style.PURPLE, linewidth=1.8)
     mid_arc = arc[len(arc) // 2]
-    left.text(
-        *(along + 1.25 * (mid_arc - along) + np.array([0.0, 0.0, -0.17])),
-        r"$\phi$",
-        fontsize=16,
-        color=style.text_colour(style.PURPLE),
+    # The angle and the parts of v, each in the colour of what it names.
+    labels = (
+        (along + 1.25 * (mid_arc - along) + [0.0, 0.0, -0.17], r"$\phi$", 16, style.PURPLE),
+        (along * 0.45 + [0.1, -0.14, 0.0], r"$\mathbf{v}_\parallel$", 15, style.GREEN),
+        (along + across * 0.5 + [0.0, 0.0, 0.08], r"$\mathbf{v}_\perp$", 15, style.ORANGE),
+        (along + turned_across * 0.6 + [0.0, 0.0, 0.08], r"$\mathbf{v}_\perp'$", 15, style.ORANGE),
     )
-    left.text(
-        *(along * 0.45 + np.array([0.1, -0.14, 0.0])),
-        r"$\mathbf{v}_\parallel$",
-        fontsize=15,
-        color=style.text_colour(style.GREEN),
-    )
-    left.text(
-        *(along + across * 0.5 + np.array([0.0, 0.0, 0.08])),
-        r"$\mathbf{v}_\perp$",
-        fontsize=15,
-        color=style.text_colour(style.ORANGE),
-    )
-    left.text(
-        *(along + turned_across * 0.6 + np.array([0.0, 0.0, 0.08])),
-        r"$\mathbf{v}_\perp'$",
-        fontsize=15,
-        color=style.text_colour(style.ORANGE),
-    )
+    for at, text, size, colour in labels:
+        _label(left, at, text, size, colour)
 
     _arrow(right, zero, chain1, style.GREEN, width=2.2)
     _arrow(right, chain1, chain2, style.ORANGE, width=2.2)

@@ -24,13 +24,8 @@ page's CSS, so the SVGs themselves must read on their backgrounds:
 
 The SVG output is deterministic: ``svg.hashsalt`` fixes the ids matplotlib derives for clip
 paths and glyphs, the metadata has no date, and text is written as paths (``svg.fonttype``
-``"path"``) so the drawing does not depend on the reader's fonts.
-
-Every page that shows a figure downloads its SVG, so :func:`compact_svg` trims what matplotlib
-writes without changing the drawing: coordinates to 0.01 pt (matplotlib writes 0.000001 pt;
-a figure is 460.8 pt wide), path data without the spaces and line breaks between commands,
-the style shared by every marker of a data series written once on their group instead of on
-each of them, and no indentation. The CSV beside each figure keeps the data at full precision.
+``"path"``) so the drawing does not depend on the reader's fonts; it is then made smaller,
+drawn the same, by :mod:`rodrigues_site.figures.svg_compaction`.
 """
 
 from __future__ import annotations
@@ -39,7 +34,7 @@ import colorsys
 import contextlib
 import io
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -50,6 +45,8 @@ mpl.use("Agg")
 import matplotlib.pyplot as plt
 from cycler import cycler
 from matplotlib.figure import Figure
+
+from rodrigues_site.figures import svg_compaction
 
 if TYPE_CHECKING:
     from matplotlib.typing import RcKeyType
@@ -75,13 +72,13 @@ __all__ = [
     "VERMILION",
     "WIDTH",
     "blank_figure",
-    "compact_svg",
     "contrast",
     "cycle",
     "legible",
     "new_figure",
     "palette",
     "palette_variants",
+    "points",
     "relative_luminance",
     "svg_bytes",
     "text_colour",
@@ -243,6 +240,27 @@ def palette(name: str) -> Iterator[None]:
         RCPARAMS.update(params)
 
 
+def points(
+    plot: Callable[..., Any],
+    x: Any,
+    y: Any,
+    colour: str,
+    *,
+    marker: str = "o",
+    size: float = 4.5,
+    hollow: float | None = None,
+    label: str | None = None,
+) -> None:
+    """Markers without a line, drawn by ``plot`` (an axes' ``plot``, ``semilogy``,
+    ``loglog``...); ``hollow`` is the edge width of an unfilled marker, else it is filled."""
+    kwargs: dict[str, Any] = {"linestyle": "none", "marker": marker, "markersize": size}
+    if hollow is not None:
+        kwargs |= {"markerfacecolor": "none", "markeredgewidth": hollow}
+    if label is not None:
+        kwargs["label"] = label
+    plot(x, y, color=colour, **kwargs)
+
+
 def cycle(i: int) -> str:
     """The ``i``-th palette colour, wrapping around."""
     return PALETTE[i % len(PALETTE)]
@@ -279,88 +297,7 @@ def svg_bytes(fig: Figure) -> bytes:
     buf = io.BytesIO()
     with mpl.rc_context(RCPARAMS):
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": CREATOR})
-    return compact_svg(buf.getvalue())
-
-
-#: Decimal places kept in coordinates, in pt (1/72 in): 0.01 pt is 0.0002 in.
-DECIMALS = 2
-_PATH_TOKEN_RE = re.compile(rb"[A-Za-z]|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
-_PATH_RE = re.compile(rb' d="([^"]*)"')
-_COORDINATE_RE = re.compile(rb' (x|y|width|height)="([-+]?\d*\.\d+)"')
-_TRANSLATE_RE = re.compile(rb"translate\(([^)]*)\)")
-#: A group holding nothing but ``<use>`` elements (the markers of one data series).
-_USE_GROUP_RE = re.compile(rb"(<g\b[^>]*)(>\n)((?:[ \t]*<use\b[^>]*/>\n)+)([ \t]*</g>)")
-_STYLE_RE = re.compile(rb' style="([^"]*)"')
-#: Properties that an SVG element passes on to its children: on a group, the same as on
-#: each child. (``opacity`` is not one: on a group it would blend overlapping markers.)
-_INHERITED = {
-    b"fill",
-    b"fill-opacity",
-    b"fill-rule",
-    b"stroke",
-    b"stroke-dasharray",
-    b"stroke-dashoffset",
-    b"stroke-linecap",
-    b"stroke-linejoin",
-    b"stroke-miterlimit",
-    b"stroke-opacity",
-    b"stroke-width",
-}
-
-
-def _number(token: bytes) -> bytes:
-    text = f"{round(float(token), DECIMALS):.{DECIMALS}f}".rstrip("0").rstrip(".")
-    return b"0" if text in ("", "-0") else text.encode()
-
-
-def _path_data(d: bytes) -> bytes:
-    out: list[bytes] = []
-    after_number = False
-    for token in _PATH_TOKEN_RE.findall(d):
-        if token[:1].isalpha():
-            out.append(token)
-            after_number = False
-            continue
-        number = _number(token)
-        if after_number and not number.startswith(b"-"):
-            out.append(b" ")
-        out.append(number)
-        after_number = True
-    return b"".join(out)
-
-
-def _hoist_marker_style(match: re.Match[bytes]) -> bytes:
-    opening, close_angle, uses, closing = match.groups()
-    styles = {m.group(1) for m in _STYLE_RE.finditer(uses)}
-    count = uses.count(b"<use")
-    if (
-        len(styles) != 1
-        or len(_STYLE_RE.findall(uses)) != count
-        or _STYLE_RE.search(opening) is not None
-    ):
-        return match.group(0)
-    style = styles.pop()
-    names = {part.split(b":")[0].strip() for part in style.split(b";") if part.strip()}
-    if not names <= _INHERITED:
-        return match.group(0)
-    uses = _STYLE_RE.sub(b"", uses)
-    return opening + b' style="' + style + b'"' + close_angle + uses + closing
-
-
-def compact_svg(svg: bytes) -> bytes:
-    """Matplotlib's SVG, smaller and drawn the same (see the module's docstring)."""
-    svg = _PATH_RE.sub(lambda m: b' d="' + _path_data(m.group(1)) + b'"', svg)
-    svg = _COORDINATE_RE.sub(lambda m: b" " + m.group(1) + b'="' + _number(m.group(2)) + b'"', svg)
-    svg = _TRANSLATE_RE.sub(
-        lambda m: (
-            b"translate("
-            + b" ".join(_number(v) for v in re.split(rb"[\s,]+", m.group(1).strip()))
-            + b")"
-        ),
-        svg,
-    )
-    svg = _USE_GROUP_RE.sub(_hoist_marker_style, svg)
-    return re.sub(rb"\n[ \t]+<", b"\n<", svg)
+    return svg_compaction.compact_svg(buf.getvalue())
 
 
 #: A colour in a fill or stroke property, as matplotlib writes it into an SVG.

@@ -13,11 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from rodrigues.error import lagrange_bound, truncation_error
-from rodrigues_site.figures import style
-from rodrigues_site.figures.measure import AXIS, FLOOR, summed_error
+from rodrigues_site.figures import error_curves, style
+from rodrigues_site.figures.measure import AXIS, summed_error
 from rodrigues_site.figures.registry import Table, register
 
 #: One curve per angle (radians).
@@ -29,13 +28,7 @@ TERMS = np.arange(1, 51)
 
 @register("truncation-vs-terms")
 def truncation_vs_terms() -> tuple[Figure, Table]:
-    data: dict[str, list[float]] = {
-        "phi": [],
-        "terms": [],
-        "truncation_error_spectral": [],
-        "lagrange_bound": [],
-        "float64_summed_error_spectral": [],
-    }
+    data = error_curves.table("phi", "terms")
     fig, ax = style.new_figure(height=4.6)
     angles = np.array(ANGLES)
     # One call per quantity for all six angles (every function broadcasts over phi): the
@@ -47,23 +40,10 @@ def truncation_vs_terms() -> tuple[Figure, Table]:
         exact = every[i, TERMS].astype(float)
         bound = bounds[i].astype(float)
         measured = summed_error(phi * AXIS, TERMS)
-        ax.semilogy(TERMS, exact, color=colour, label=rf"$\phi = {label}$")
-        ax.semilogy(TERMS, bound, color=colour, linestyle=(0, (4, 2.5)), linewidth=1.4)
-        ax.semilogy(
-            TERMS[::2],
-            np.maximum(measured[::2], FLOOR),
-            linestyle="none",
-            marker="o",
-            markersize=4.5,
-            markerfacecolor="none",
-            markeredgewidth=1.2,
-            color=colour,
-        )
-        data["phi"] += [float(phi)] * len(TERMS)
-        data["terms"] += TERMS.tolist()
-        data["truncation_error_spectral"] += exact.tolist()
-        data["lagrange_bound"] += bound.tolist()
-        data["float64_summed_error_spectral"] += measured.tolist()
+        curve, measured_at = (TERMS, exact, bound), (TERMS[::2], measured[::2])
+        error_curves.draw(ax.semilogy, curve, measured_at, colour, rf"$\phi = {label}$")
+        where = {"phi": [float(phi)] * len(TERMS), "terms": TERMS.tolist()}
+        error_curves.record(data, where, (exact, bound, measured))
     eps = float(np.finfo(np.float64).eps)
     ax.axhline(eps, color=style.INK, linestyle=":", linewidth=1.2)
     ax.text(2.0, eps * 2.0, r"$\varepsilon$", ha="left", va="bottom", fontsize=13)
@@ -72,25 +52,5 @@ def truncation_vs_terms() -> tuple[Figure, Table]:
     ax.set_xlabel(r"number of terms $N$")
     ax.set_ylabel(r"$\|e^{\phi[\mathbf{n}]_\times} - S_N\|_2$")
     ax.legend(loc="upper right", ncols=2)
-    kinds = [
-        Line2D([], [], color=style.INK, label="exact error"),
-        Line2D(
-            [],
-            [],
-            color=style.INK,
-            linestyle=(0, (4, 2.5)),
-            linewidth=1.4,
-            label=r"bound $\phi^N/N!$",
-        ),
-        Line2D(
-            [],
-            [],
-            color=style.INK,
-            linestyle="none",
-            marker="o",
-            markerfacecolor="none",
-            label="float64 sum",
-        ),
-    ]
-    fig.legend(handles=kinds, loc="outside upper center", ncols=3)
+    error_curves.legend_of_kinds(fig, r"bound $\phi^N/N!$")
     return fig, data
