@@ -92,6 +92,25 @@ def deck_pages() -> list[str]:
     ]
 
 
+def nav_files(nav: Any) -> list[str]:
+    """The Markdown files of a MkDocs ``nav`` (a list of names, titled or in sections), in
+    order."""
+    out: list[str] = []
+
+    def walk(item: Any) -> None:
+        if isinstance(item, str) and item.endswith(".md"):
+            out.append(item)
+        elif isinstance(item, list):
+            for child in item:
+                walk(child)
+        elif isinstance(item, dict):
+            for child in item.values():
+                walk(child)
+
+    walk(nav)
+    return out
+
+
 @dataclass
 class Build:
     """What ``mkdocs build --strict`` of a throwaway project gave: exit status, log, site."""
@@ -145,7 +164,16 @@ def build_site(
     nav_yaml = "".join(f"  - {name}\n" for name in (nav or list(pages)))
     (project / "mkdocs.yml").write_text(f"{config}nav:\n{nav_yaml}", encoding="utf-8")
     site = project / "site"
-    proc = subprocess.run(
+    proc = mkdocs_build(project, site, *args, env=env, timeout=120)
+    return Build(proc.returncode, proc.stdout + proc.stderr, site)
+
+
+def mkdocs_build(
+    project: Path, site: Path, *args: str, env: Mapping[str, str] | None, timeout: float
+) -> subprocess.CompletedProcess[str]:
+    """``mkdocs build --strict`` of the project in ``project`` into ``site``, in a subprocess
+    of this environment with ``env`` added to the environment, its output captured."""
+    return subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(site), *args],
         cwd=project,
         capture_output=True,
@@ -153,9 +181,8 @@ def build_site(
         encoding="utf-8",
         env={**os.environ, "NO_MKDOCS_2_WARNING": "1", **(env or {})},
         check=False,
-        timeout=120,
+        timeout=timeout,
     )
-    return Build(proc.returncode, proc.stdout + proc.stderr, site)
 
 
 def assert_build_fails(result: Build, *needles: str) -> None:

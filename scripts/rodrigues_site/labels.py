@@ -34,14 +34,16 @@ LABEL_RE = re.compile(r"\\label\{(?P<label>eq:[A-Za-z0-9:_.-]+)\}")
 RESTATE_RE = re.compile(r"\\restate\{(?P<label>eq:[A-Za-z0-9:_.-]+)\}")
 #: An exercise's label, the id of its heading (``{#ex-name ...}``).
 EXERCISE_LABEL_RE = re.compile(r"^ex-[a-z0-9]+(?:-[a-z0-9]+)*$")
-#: The references in prose (and, for equations, in math), one per kind of target.
-EQREF_RE = re.compile(r"\\eqref\{(?P<label>[^}]*)\}")
-FIGREF_RE = re.compile(r"\\figref\{(?P<label>[^}]*)\}")
-EXREF_RE = re.compile(r"\\exref\{(?P<label>[^}]*)\}")
-
-#: The kinds of numbered target, each with the command that refers to it and its pattern.
+#: The kinds of numbered target, each with the command that refers to it.
 KINDS = {"equation": r"\eqref", "figure": r"\figref", "exercise": r"\exref"}
-REFERENCE_RES = {"equation": EQREF_RE, "figure": FIGREF_RE, "exercise": EXREF_RE}
+#: The references in prose (and, for equations, in math): ``\eqref{label}`` and the others.
+REFERENCE_RES = {
+    kind: re.compile(re.escape(command) + r"\{(?P<label>[^}]*)\}")
+    for kind, command in KINDS.items()
+}
+EQREF_RE = REFERENCE_RES["equation"]
+FIGREF_RE = REFERENCE_RES["figure"]
+EXREF_RE = REFERENCE_RES["exercise"]
 
 
 def anchor(kind: str, label: str) -> str:

@@ -44,14 +44,14 @@ import string
 import sys
 import textwrap
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import nbformat
 from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
-from rodrigues_site.labels import EQREF_RE, EXREF_RE, FIGREF_RE, LABEL_RE, RESTATE_RE
+from rodrigues_site.labels import EQREF_RE, LABEL_RE, REFERENCE_RES, RESTATE_RE
 from rodrigues_site.labels import anchor as target_anchor
 from rodrigues_site.paths import ROOT
 from rodrigues_site.self_checks import CHECK_SOURCE, CHECKS, TAG
@@ -94,6 +94,13 @@ ADMONITION_RE = re.compile(r'^(?P<marker>\?\?\?\+?|!!!)[ \t]+[\w-]+(?:[ \t]+"(?P
 SENTENCE_END_RE = re.compile(r"[.!?][)*_\s]*$")
 #: At most this many blocks of a section's opening make its short text.
 SHORT_TEXT_BLOCKS = 4
+#: How a reference reads in a notebook, by kind: its number, and where the label is
+#: unknown, some words (None: the reference as written).
+REFERENCE_TEXT: dict[str, tuple[str, str | None]] = {
+    "equation": ("({})", None),
+    "figure": ("Figure {}", "the figure"),
+    "exercise": ("Exercise {}", "the exercise"),
+}
 
 
 @dataclass(frozen=True)
@@ -325,26 +332,25 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
     def linked(text: str, url: str | None) -> str:
         return f"[{text}]({url})" if url else text
 
-    def eqref(m: re.Match[str]) -> str:
-        found = links.equations.get(m["label"])
-        if found is None:
-            return m.group(0)
-        number, page = found
-        return linked(f"({number})", links.url(page, target_anchor("equation", m["label"])))
+    targets: dict[str, Mapping[str, tuple[str, ...]]] = {
+        "equation": links.equations,
+        "figure": links.figures,
+        "exercise": links.exercises,
+    }
 
-    def figref(m: re.Match[str]) -> str:
-        found = links.figures.get(m["label"])
-        if found is None:
-            return "the figure"
-        number, page = found
-        return linked(f"Figure {number}", links.url(page, target_anchor("figure", m["label"])))
+    def reference(kind: str) -> Callable[[re.Match[str]], str]:
+        numbered = targets[kind]
+        shown, unknown = REFERENCE_TEXT[kind]
 
-    def exref(m: re.Match[str]) -> str:
-        found = links.exercises.get(m["label"])
-        if found is None:
-            return "the exercise"
-        number, _, page = found
-        return linked(f"Exercise {number}", links.url(page, target_anchor("exercise", m["label"])))
+        def sub(m: re.Match[str]) -> str:
+            found = numbered.get(m["label"])
+            if found is None:
+                return m.group(0) if unknown is None else unknown
+            # The number first, the page's URL last (an exercise has its difficulty between).
+            url = links.url(found[-1], target_anchor(kind, m["label"]))
+            return linked(shown.format(found[0]), url)
+
+        return sub
 
     def autoref(m: re.Match[str]) -> str:
         page = links.api.get(m["id"])
@@ -365,9 +371,8 @@ def prose(text: str, chapter: Chapter, links: Links, table: Mapping[str, str]) -
 
     text = ATTR_LIST_RE.sub("", text)
     text = FOOTNOTE_RE.sub("", text)
-    text = EQREF_RE.sub(eqref, text)
-    text = FIGREF_RE.sub(figref, text)
-    text = EXREF_RE.sub(exref, text)
+    for kind, pattern in REFERENCE_RES.items():
+        text = pattern.sub(reference(kind), text)
     text = AUTOREF_RE.sub(autoref, text)
     text = LINK_RE.sub(link, text)
     return expand_macros(text, table)

@@ -14,29 +14,23 @@ from pathlib import Path
 
 import pytest
 
-from helpers import Build, assert_build_fails, build_site
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 
 ROOT = Path(__file__).resolve().parents[2]
 HOOK = ROOT / "scripts" / "hooks" / "exercises.py"
 
-CONFIG = """\
-site_name: hook test
-site_url: http://127.0.0.1:8000/
-use_directory_urls: false
-strict: true
-theme:
-  name: mkdocs
-markdown_extensions:
-  - attr_list
-  - toc:
-      permalink: true
-hooks:
-  - {hook}
-"""
+TOC = {"toc": {"permalink": True}}
+CONFIG = mkdocs_config([HOOK], ["attr_list", TOC], site_url="http://127.0.0.1:8000/")
+#: A solutions book needs the folded blocks (pymdownx.details) and Markdown in HTML.
+BOOK_CONFIG = mkdocs_config(
+    [HOOK],
+    ["attr_list", "md_in_html", "pymdownx.details", TOC],
+    site_url="http://127.0.0.1:8000/",
+)
 
 
-def build(tmp_path: Path, pages: dict[str, str]) -> Build:
-    return build_site(tmp_path, CONFIG.format(hook=HOOK.as_posix()), pages)
+def build(tmp_path: Path, pages: dict[str, str], config: str = CONFIG) -> Build:
+    return build_site(tmp_path, config, pages)
 
 
 GOOD = {
@@ -151,53 +145,53 @@ def test_table_of_contents_shows_the_numbers(good: Build) -> None:
     assert re.search(r'href="#on-beta"[^>]*>\s*2 On Beta<', page)
 
 
-def test_duplicate_label_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["beta.md"] = GOOD["beta.md"].replace("ex-own", "ex-first-a")
-    pages["index.md"] = GOOD["index.md"].replace("ex-own", "ex-first-a")
-    assert_build_fails(
-        build(tmp_path, pages), "exercises.md", "duplicate exercise label ex-first-a"
-    )
+#: Broken projects: GOOD with the edits (page, text, replacement), and what a warning names.
+BROKEN = {
+    "duplicate-label": (
+        [("beta.md", "ex-own", "ex-first-a"), ("index.md", "ex-own", "ex-first-a")],
+        ("exercises.md", "duplicate exercise label ex-first-a"),
+    ),
+    "missing-label": (
+        [("exercises.md", '{#ex-first-a data-difficulty="2"}', '{data-difficulty="2"}')],
+        ("exercises.md", "(first of a)", "stable label"),
+    ),
+    "label-outside-the-ex-namespace": (
+        [("exercises.md", "#ex-first-a", "#first-a")],
+        ("exercises.md", "stable label"),
+    ),
+    "bad-difficulty": (
+        [("exercises.md", 'ex-first-a data-difficulty="2"', 'ex-first-a data-difficulty="4"')],
+        ("exercises.md", "ex-first-a", "data-difficulty"),
+    ),
+    "unknown-exref": (
+        [("alpha.md", "Text of chapter one.", "Text of chapter one. See \\exref{ex-nowhere}.")],
+        ("alpha.md", "ex-nowhere", "no such exercise"),
+    ),
+    "data-chapter-naming-no-chapter": (
+        [("exercises.md", '"alpha.md"', '"gamma.md"')],
+        ("exercises.md", "gamma.md"),
+    ),
+    "exercise-on-unnumbered-page-outside-a-chapter-section": (
+        [("exercises.md", ' {data-chapter="beta.md"}', "")],
+        ("exercises.md", "ex-first-b", "unnumbered page"),
+    ),
+}
 
 
-def test_missing_label_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["exercises.md"] = GOOD["exercises.md"].replace(
-        '{#ex-first-a data-difficulty="2"}', '{data-difficulty="2"}'
-    )
-    assert_build_fails(build(tmp_path, pages), "exercises.md", "(first of a)", "stable label")
+def edited(pages: dict[str, str], edits: list[tuple[str, str, str]]) -> dict[str, str]:
+    """``pages`` with each (page, text, replacement) made; each text must be there."""
+    out = dict(pages)
+    for page, text, replacement in edits:
+        assert text in out[page], (page, text)
+        out[page] = out[page].replace(text, replacement)
+    return out
 
 
-def test_label_outside_the_ex_namespace_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["exercises.md"] = GOOD["exercises.md"].replace("#ex-first-a", "#first-a")
-    assert_build_fails(build(tmp_path, pages), "exercises.md", "stable label")
-
-
-def test_missing_difficulty_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["exercises.md"] = GOOD["exercises.md"].replace(
-        '{#ex-first-a data-difficulty="2"}', '{#ex-first-a data-difficulty="4"}'
-    )
-    assert_build_fails(build(tmp_path, pages), "exercises.md", "ex-first-a", "data-difficulty")
-
-
-def test_unknown_exref_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["alpha.md"] = GOOD["alpha.md"] + "\nSee \\exref{ex-nowhere}.\n"
-    assert_build_fails(build(tmp_path, pages), "alpha.md", "ex-nowhere", "no such exercise")
-
-
-def test_data_chapter_naming_no_chapter_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["exercises.md"] = GOOD["exercises.md"].replace('"alpha.md"', '"gamma.md"')
-    assert_build_fails(build(tmp_path, pages), "exercises.md", "gamma.md")
-
-
-def test_exercise_on_unnumbered_page_outside_a_chapter_section_fails(tmp_path: Path) -> None:
-    pages = dict(GOOD)
-    pages["exercises.md"] = GOOD["exercises.md"].replace(' {data-chapter="beta.md"}', "")
-    assert_build_fails(build(tmp_path, pages), "exercises.md", "ex-first-b", "unnumbered page")
+@pytest.mark.parametrize(("edits", "needles"), list(BROKEN.values()), ids=list(BROKEN))
+def test_broken_project_fails(
+    tmp_path: Path, edits: list[tuple[str, str, str]], needles: tuple[str, ...]
+) -> None:
+    assert_build_fails(build(tmp_path, edited(GOOD, edits)), *needles)
 
 
 BOOK_PAGES = {
@@ -254,16 +248,11 @@ BOOK_PAGES = {
         Every solution.
         """,
 }
-BOOK_CONFIG = CONFIG.replace(
-    "  - attr_list\n", "  - attr_list\n  - md_in_html\n  - pymdownx.details\n"
-)
 
 
 @pytest.fixture(scope="module")
 def with_book(tmp_path_factory: pytest.TempPathFactory) -> Build:
-    result = build_site(
-        tmp_path_factory.mktemp("book"), BOOK_CONFIG.format(hook=HOOK.as_posix()), BOOK_PAGES
-    )
+    result = build(tmp_path_factory.mktemp("book"), BOOK_PAGES, BOOK_CONFIG)
     assert result.returncode == 0, result.log
     return result
 
@@ -306,20 +295,11 @@ def test_exercise_without_hint_fails_with_a_book(tmp_path: Path) -> None:
         r'\?\?\? tip "Hint"\s+Look at the first term\.\s+', "", BOOK_PAGES["exercises.md"]
     )
     assert pages["exercises.md"] != BOOK_PAGES["exercises.md"]
-    assert_build_fails(
-        build_site(tmp_path, BOOK_CONFIG.format(hook=HOOK.as_posix()), pages),
-        "exercises.md",
-        "ex-first-a",
-        "no hint block",
-    )
+    result = build(tmp_path, pages, BOOK_CONFIG)
+    assert_build_fails(result, "exercises.md", "ex-first-a", "no hint block")
 
 
 def test_book_of_a_page_without_exercises_fails(tmp_path: Path) -> None:
-    pages = dict(BOOK_PAGES)
-    pages["solutions.md"] = BOOK_PAGES["solutions.md"].replace("exercises.md", "alpha.md")
-    assert_build_fails(
-        build_site(tmp_path, BOOK_CONFIG.format(hook=HOOK.as_posix()), pages),
-        "solutions.md",
-        "alpha.md",
-        "no page of the nav with exercises",
-    )
+    pages = edited(BOOK_PAGES, [("solutions.md", "exercises.md", "alpha.md")])
+    result = build(tmp_path, pages, BOOK_CONFIG)
+    assert_build_fails(result, "solutions.md", "alpha.md", "no page of the nav with exercises")

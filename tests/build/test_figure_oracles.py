@@ -23,11 +23,13 @@ reach a mutated function, so a shared, cached render would be credited to one te
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import math
 import re
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -482,19 +484,26 @@ def test_power_cycle_against_matrix_powers() -> None:
         assert f"$k = {k}, {k + 4}, {k + 8}, \\dots$" in texts, k
 
 
-def test_geometry_3d_draws_its_vectors() -> None:
+@contextlib.contextmanager
+def geometry_3d() -> Iterator[tuple[Any, dict[str, dict[str, str]]]]:
+    """The figure ``geometry-3d`` freshly rendered, and its table's rows by vector name."""
     import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d import proj3d
-    from scipy.spatial.transform import Rotation
 
     from rodrigues_site.figures.build import csv_bytes, render
 
     fig, data = render("geometry-3d")
+    table = csv.DictReader(io.StringIO(csv_bytes(data).decode("utf-8")))
     try:
-        rows = {
-            row["vector"]: row
-            for row in csv.DictReader(io.StringIO(csv_bytes(data).decode("utf-8")))
-        }
+        yield fig, {row["vector"]: row for row in table}
+    finally:
+        plt.close(fig)
+
+
+def test_geometry_3d_draws_its_vectors() -> None:
+    from mpl_toolkits.mplot3d import proj3d
+    from scipy.spatial.transform import Rotation
+
+    with geometry_3d() as (fig, rows):
         fig.savefig(io.BytesIO(), format="svg")  # drawing projects every 3D arrow
         drawn = []
         for ax in (a for a in fig.axes if hasattr(a, "M")):
@@ -508,8 +517,6 @@ def test_geometry_3d_draws_its_vectors() -> None:
                 start = arrow.get_path().vertices[0]
                 np.testing.assert_allclose(start, (xs[0], ys[0]), rtol=0, atol=1e-9)
                 drawn.append((tuple(np.round(tail, 12)), tuple(np.round(head, 12))))
-    finally:
-        plt.close(fig)
 
     def point(name: str, end: str) -> tuple[float, ...]:
         return tuple(np.round([float(rows[name][f"{end}_{c}"]) for c in "xyz"], 12))
@@ -526,16 +533,7 @@ def test_geometry_3d_draws_its_vectors() -> None:
 
 
 def test_geometry_3d_view_box_is_the_box_of_its_drawing() -> None:
-    import matplotlib.pyplot as plt
-
-    from rodrigues_site.figures.build import csv_bytes, render
-
-    fig, data = render("geometry-3d")
-    try:
-        rows = {
-            row["vector"]: row
-            for row in csv.DictReader(io.StringIO(csv_bytes(data).decode("utf-8")))
-        }
+    with geometry_3d() as (fig, rows):
         panels = [a for a in fig.axes if hasattr(a, "M")]
         views = []
         for ax in panels:
@@ -544,8 +542,6 @@ def test_geometry_3d_view_box_is_the_box_of_its_drawing() -> None:
             drawn = np.vstack(points)
             limits = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()])
             views.append((drawn.min(axis=0), drawn.max(axis=0), limits, ax.get_box_aspect()))
-    finally:
-        plt.close(fig)
 
     v_perp = [
         float(rows["v_perp"][f"head_{c}"]) - float(rows["v_perp"][f"tail_{c}"]) for c in "xyz"
@@ -588,13 +584,13 @@ def effective_styles(root: ET.Element) -> list[str | None]:
 def test_compact_svg_draws_the_same(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """Same elements, same attributes, every coordinate within half of 0.01 pt of
     matplotlib's, and each marker drawn in the style it had (moved to its group or not)."""
-    from rodrigues_site.figures import style
+    from rodrigues_site.figures import style, svg_compaction
     from rodrigues_site.figures.build import render
 
-    compact_svg = style.compact_svg
+    compact_svg = svg_compaction.compact_svg
     # matplotlib's own SVG (a second savefig of the same figure may lay it out anew, so
     # both versions are made from one).
-    monkeypatch.setattr(style, "compact_svg", lambda svg: svg)
+    monkeypatch.setattr(svg_compaction, "compact_svg", lambda svg: svg)
     raw = style.svg_bytes(render(name)[0])
     compact = compact_svg(raw)
     assert len(compact) < 0.95 * len(raw), (len(compact), len(raw))
@@ -628,7 +624,7 @@ def test_compact_svg_draws_the_same(name: str, monkeypatch: pytest.MonkeyPatch) 
 
 
 def test_compact_svg_keeps_every_markers_style() -> None:
-    from rodrigues_site.figures.style import compact_svg
+    from rodrigues_site.figures.svg_compaction import compact_svg
 
     def declarations(style: str | None) -> dict[str, str]:
         pairs = (part.split(":", 1) for part in (style or "").split(";") if part.strip())

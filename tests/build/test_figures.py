@@ -38,6 +38,7 @@ ROOT = Path(__file__).resolve().parents[2]
 import rodrigues.closed_form
 import rodrigues.cross
 import rodrigues.series
+from helpers import mkdocs_config
 
 EPS = float(np.finfo(np.float64).eps)
 AXIS = np.array([2.0, 3.0, 6.0]) / 7.0  # the axis the error figures state they use
@@ -203,7 +204,7 @@ def test_built_figures_are_compacted(built: Path) -> None:
 
 
 def test_compact_svg_moves_only_inherited_marker_styles() -> None:
-    from rodrigues_site.figures.style import compact_svg
+    from rodrigues_site.figures.svg_compaction import compact_svg
 
     def group(style: str) -> bytes:
         uses = "".join(
@@ -396,32 +397,34 @@ def take_line(lines: list[Any], x: np.ndarray, y: np.ndarray, what: str) -> None
     pytest.fail(f"no plotted line draws {what}")
 
 
-def test_truncation_vs_terms_draws_its_data(built: Path) -> None:
+def take_error_curves(
+    lines: list[Any], group: list[dict[str, str]], x: str, step: int, what: str
+) -> None:
+    """Take from ``lines`` the three curves of one group of rows of an error figure's table,
+    over its column ``x``: the exact error, the bound and the float64 sums (where measured,
+    every ``step``-th, an error of zero drawn at the floor)."""
     from rodrigues_site.figures.measure import FLOOR
 
-    lines, rows = drawn("truncation-vs-terms", built)
-    for phi in sorted({row["phi"] for row in rows}):
-        group = [row for row in rows if row["phi"] == phi]
-        n = column(group, "terms")
-        take_line(lines, n, column(group, "truncation_error_spectral"), f"the error at {phi}")
-        take_line(lines, n, column(group, "lagrange_bound"), f"the bound at {phi}")
-        measured = np.maximum(column(group, "float64_summed_error_spectral"), FLOOR)
-        take_line(lines, n[::2], measured[::2], f"the float64 sums at {phi}")
-    assert lines == [], "curves drawn that are not in the data"
+    at = column(group, x)
+    take_line(lines, at, column(group, "truncation_error_spectral"), f"the error, {what}")
+    take_line(lines, at, column(group, "lagrange_bound"), f"the bound, {what}")
+    measured = column(group, "float64_summed_error_spectral")
+    shown = ~np.isnan(measured)
+    sums = np.maximum(measured[shown], FLOOR)[::step]
+    take_line(lines, at[shown][::step], sums, f"the sums, {what}")
 
 
-def test_error_vs_angle_draws_its_data(built: Path) -> None:
-    from rodrigues_site.figures.measure import FLOOR
-
-    lines, rows = drawn("error-vs-angle", built)
-    for n in sorted({row["terms"] for row in rows}):
-        group = [row for row in rows if row["terms"] == n]
-        phi = column(group, "phi")
-        take_line(lines, phi, column(group, "truncation_error_spectral"), f"the error, N={n}")
-        take_line(lines, phi, column(group, "lagrange_bound"), f"the bound, N={n}")
-        measured = column(group, "float64_summed_error_spectral")
-        shown = ~np.isnan(measured)
-        take_line(lines, phi[shown], np.maximum(measured[shown], FLOOR), f"the sums, N={n}")
+@pytest.mark.parametrize(
+    ("name", "curve", "x", "step"),
+    [("truncation-vs-terms", "phi", "terms", 2), ("error-vs-angle", "terms", "phi", 1)],
+)
+def test_error_figure_draws_its_data(
+    built: Path, name: str, curve: str, x: str, step: int
+) -> None:
+    lines, rows = drawn(name, built)
+    for value in sorted({row[curve] for row in rows}):
+        group = [row for row in rows if row[curve] == value]
+        take_error_curves(lines, group, x, step, f"{curve} = {value}")
     assert lines == [], "curves drawn that are not in the data"
 
 
@@ -718,6 +721,14 @@ def _fake_builder(calls: list[dict[str, str]], fail: set[str] | None = None) -> 
 
 
 @pytest.fixture
+def calls(hook: ModuleType, monkeypatch: pytest.MonkeyPatch) -> list[dict[str, str]]:
+    """The figures each run of the builder was asked for: the hook runs a fake one."""
+    asked: list[dict[str, str]] = []
+    monkeypatch.setattr(hook, "run_builder", _fake_builder(asked))
+    return asked
+
+
+@pytest.fixture
 def project(tmp_path: Path) -> Path:
     root = tmp_path / "project"
     (root / "src" / "rodrigues").mkdir(parents=True)
@@ -736,10 +747,12 @@ def _cached(cache: Path) -> list[str]:
 
 
 def test_cache_builds_only_the_figures_whose_inputs_changed(
-    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    hook: ModuleType,
+    project: Path,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    calls: list[dict[str, str]],
 ) -> None:
-    calls: list[dict[str, str]] = []
-    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
     cache = tmp_path / "cache"
     first = hook.ensure_built(project, cache)
     assert [sorted(c) for c in calls] == [["demo", "other-one"]]
@@ -869,10 +882,8 @@ def test_cache_write_never_shows_a_partial_file(
 
 
 def test_cache_prunes_only_its_own_files(
-    hook: ModuleType, project: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    hook: ModuleType, project: Path, tmp_path: Path, calls: list[dict[str, str]]
 ) -> None:
-    calls: list[dict[str, str]] = []
-    monkeypatch.setattr(hook, "run_builder", _fake_builder(calls))
     cache = tmp_path / "cache"
     current = hook.ensure_built(project, cache)
     keys = hook.cache_keys(project)
@@ -946,22 +957,6 @@ def test_cache_keys_of_the_repository(hook: ModuleType) -> None:
 # The hook in a real (small) MkDocs build
 
 
-CONFIG = """\
-site_name: figure hook test
-use_directory_urls: false
-strict: true
-theme:
-  name: mkdocs
-markdown_extensions:
-  - attr_list
-  - md_in_html
-hooks:
-  - {hook}
-nav:
-{nav}
-"""
-
-
 def figure(name: str, alt: str = "A plot of something", caption: str = "What it shows.") -> str:
     return textwrap.dedent(
         f"""\
@@ -981,8 +976,10 @@ def mkdocs_build(
     docs.mkdir()
     for name, text in pages.items():
         (docs / name).write_text(text, encoding="utf-8")
-    nav = "\n".join(f"  - {name}" for name in pages)
-    (tmp_path / "mkdocs.yml").write_text(CONFIG.format(hook=HOOK_PATH, nav=nav))
+    config = mkdocs_config(
+        [HOOK_PATH], ["attr_list", "md_in_html"], site_name="figure hook test", nav=list(pages)
+    )
+    (tmp_path / "mkdocs.yml").write_text(config)
     # The figures of this very repository, already built: the hook must find them cached.
     from rodrigues_site.figures.build import write_atomic, write_figure
 
@@ -1032,32 +1029,44 @@ def test_hook_numbers_figures_and_links_references(
     ).read_bytes()
     assert (site / "figures" / "terms-heatmap.csv").is_file()
     assert not (tmp_path / "docs" / "figures").exists()  # nothing written into docs/
-    one = (site / "one.html").read_text()
-    two = (site / "two.html").read_text()
-    home = (site / "index.html").read_text()
-    assert '<span class="figure-number">Figure 1.1:</span> What it shows.' in one
-    assert '<span class="figure-number">Figure 1.2:</span>' in one
-    assert '<span class="figure-number">Figure 2.2:</span>' in two
-    # The home page shows a figure owned by chapter 1: it keeps its number there.
-    assert '<span class="figure-number">Figure 1.2:</span>' in home
-    assert '<a href="figures/power-cycle.svg" download>Download SVG</a>' in one
-    assert '(<a href="figures/power-cycle-dark.svg" download>for dark backgrounds</a>)' in one
     assert (site / "figures" / "power-cycle-dark.svg").read_bytes() == (
         built / "power-cycle-dark.svg"
     ).read_bytes()
+    one = (site / "one.html").read_text()
     # One image, naming the drawing of each palette for docs/javascripts/figures.js.
     images = re.findall(r"<img\b[^>]*>", one)
     assert len(images) == 2, images
     shown = next(i for i in images if "power-cycle" in i)
-    assert 'src="figures/power-cycle.svg"' in shown
-    assert 'data-src-light="figures/power-cycle.svg"' in shown
-    assert 'data-src-dark="figures/power-cycle-dark.svg"' in shown
-    assert '<a href="figures/power-cycle.csv" download>Download data (CSV)</a>' in one
-    assert '<a class="figref" href="#fig-geometry-3d">Figure 1.2</a>' in one
-    assert '<a class="figref" href="one.html#fig-power-cycle">Figure 1.1</a>' in two
-    assert '<a class="figref" href="#fig-error-vs-angle">Figure 2.2</a>' in two
-    assert '<a class="figref" href="two.html#fig-error-vs-angle">Figure 2.2</a>' in home
-    assert "\\figref{fig-in-code}" in one  # code is shown as written
+    expected = {
+        "one.html": [
+            '<span class="figure-number">Figure 1.1:</span> What it shows.',
+            '<span class="figure-number">Figure 1.2:</span>',
+            '<a href="figures/power-cycle.svg" download>Download SVG</a>',
+            '(<a href="figures/power-cycle-dark.svg" download>for dark backgrounds</a>)',
+            '<a href="figures/power-cycle.csv" download>Download data (CSV)</a>',
+            '<a class="figref" href="#fig-geometry-3d">Figure 1.2</a>',
+            "\\figref{fig-in-code}",  # code is shown as written
+        ],
+        "two.html": [
+            '<span class="figure-number">Figure 2.2:</span>',
+            '<a class="figref" href="one.html#fig-power-cycle">Figure 1.1</a>',
+            '<a class="figref" href="#fig-error-vs-angle">Figure 2.2</a>',
+        ],
+        # The home page shows a figure owned by chapter 1: it keeps its number there.
+        "index.html": [
+            '<span class="figure-number">Figure 1.2:</span>',
+            '<a class="figref" href="two.html#fig-error-vs-angle">Figure 2.2</a>',
+        ],
+        "the image": [
+            'src="figures/power-cycle.svg"',
+            'data-src-light="figures/power-cycle.svg"',
+            'data-src-dark="figures/power-cycle-dark.svg"',
+        ],
+    }
+    for name, snippets in expected.items():
+        text = shown if name == "the image" else (site / name).read_text()
+        for snippet in snippets:
+            assert snippet in text, (name, snippet)
 
 
 def test_hook_warnings_fail_a_strict_build(tmp_path: Path, built: Path, hook: ModuleType) -> None:

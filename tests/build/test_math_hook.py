@@ -26,7 +26,7 @@ from typing import Any
 
 import pytest
 
-from helpers import Build, assert_build_fails, build_site
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 
 ROOT = Path(__file__).resolve().parents[2]
 HOOK = ROOT / "scripts" / "hooks" / "katex.py"
@@ -36,25 +36,13 @@ pytestmark = pytest.mark.skipif(
     not (ROOT / "node_modules" / "katex").is_dir(), reason="node_modules/katex missing: npm ci"
 )
 
-CONFIG = """\
-site_name: hook test
-site_url: http://127.0.0.1:8000/
-use_directory_urls: false
-strict: true
-theme:
-  name: {theme}
-markdown_extensions:
-  - pymdownx.arithmatex:
-      generic: true
-  - pymdownx.superfences
-plugins:
-  - search
-hooks:
-{hooks}
-extra:
-  polyfills:
-    - assets/javascripts/iframe-worker-shim.js
-"""
+#: The Markdown extensions and settings of every test project (the hooks vary).
+EXTENSIONS = [{"pymdownx.arithmatex": {"generic": True}}, "pymdownx.superfences"]
+SETTINGS = {
+    "site_url": "http://127.0.0.1:8000/",
+    "plugins": ["search"],
+    "extra": {"polyfills": ["assets/javascripts/iframe-worker-shim.js"]},
+}
 
 
 def build(
@@ -70,16 +58,12 @@ def build(
 ) -> Build:
     """Build the pages (name -> Markdown) with ``nav`` (default: dict order) and the formula
     cache in ``cache`` (default: a new folder in ``tmp_path``)."""
-    hooks_yaml = "\n".join(f"  - {hook.as_posix()}" for hook in hooks)
     env = {
         "RODRIGUES_KATEX_CACHE": str(cache or tmp_path / "katex-cache"),
         # The mkdocs theme writes the build's date into every page: the same for all builds.
         "SOURCE_DATE_EPOCH": "1700000000",
     }
-    config = CONFIG.format(hooks=hooks_yaml, theme=theme)
-    if extensions:
-        extra = "".join(f"  - {name}\n" for name in extensions)
-        config = config.replace("  - pymdownx.superfences\n", f"  - pymdownx.superfences\n{extra}")
+    config = mkdocs_config(hooks, [*EXTENSIONS, *extensions], theme={"name": theme}, **SETTINGS)
     return build_site(tmp_path, config, pages, nav, env=env, args=["--verbose"] if verbose else [])
 
 
@@ -225,54 +209,41 @@ def test_restate_shows_original_number_and_links_back(good: Build) -> None:
     assert 'id="eq-second-b"' not in page, "a restatement must not duplicate the anchor"
 
 
-def test_unknown_eqref_fails(tmp_path: Path) -> None:
-    result = build(tmp_path, {"a.md": "# A\n\nSee \\eqref{eq:nowhere}.\n"})
-    assert_build_fails(result, "a.md", "eq:nowhere")
+#: One project, each page broken in its own way: one build serves every check below.
+BROKEN = {
+    "index.md": "---\nunnumbered: true\n---\n# Home\n\n$$\nx = 1 \\label{eq:homeless}\n$$\n",
+    "eqref.md": "# A\n\nSee \\eqref{eq:nowhere}.\n",
+    "in-math.md": "# A\n\nSee $x = \\eqref{eq:nothere}$.\n",
+    "no-label.md": "# A\n\n$$\nx^2 + y^2 = z^2\n$$\n",
+    "two-labels.md": "# A\n\n$$\nx = 1 \\label{eq:one} \\label{eq:two}\n$$\n",
+    "first.md": "# A\n\n$$\nx = 1 \\label{eq:twice}\n$$\n",
+    "second.md": "# B\n\n$$\ny = 2 \\label{eq:twice}\n$$\n",
+    "tex.md": "# A\n\nInline $\\frac{1}{$ breaks.\n\n$$\nx = \\notamacro{y} \\label{eq:bad}\n$$\n",
+    "restate.md": "# A\n\n$$\n\\restate{eq:ghost} x = 1\n$$\n",
+}
 
 
-def test_unknown_eqref_in_math_fails(tmp_path: Path) -> None:
-    result = build(tmp_path, {"a.md": "# A\n\nSee $x = \\eqref{eq:nothere}$.\n"})
-    assert_build_fails(result, "a.md", "eq:nothere")
+@pytest.fixture(scope="module")
+def broken(tmp_path_factory: pytest.TempPathFactory) -> Build:
+    return build(tmp_path_factory.mktemp("broken"), BROKEN)
 
 
-def test_display_without_label_fails(tmp_path: Path) -> None:
-    page = "# A\n\n$$\nx^2 + y^2 = z^2\n$$\n"
-    result = build(tmp_path, {"a.md": page})
-    assert_build_fails(result, "a.md", "x^2 + y^2 = z^2")
-
-
-def test_display_with_two_labels_fails(tmp_path: Path) -> None:
-    page = "# A\n\n$$\nx = 1 \\label{eq:one} \\label{eq:two}\n$$\n"
-    result = build(tmp_path, {"a.md": page})
-    assert_build_fails(result, "a.md", "exactly one")
-
-
-def test_duplicate_label_fails(tmp_path: Path) -> None:
-    pages = {
-        "a.md": "# A\n\n$$\nx = 1 \\label{eq:twice}\n$$\n",
-        "b.md": "# B\n\n$$\ny = 2 \\label{eq:twice}\n$$\n",
-    }
-    result = build(tmp_path, pages)
-    assert_build_fails(result, "b.md", "eq:twice", "a.md")
-
-
-def test_tex_error_fails(tmp_path: Path) -> None:
-    page = "# A\n\nInline $\\frac{1}{$ breaks.\n\n$$\nx = \\notamacro{y} \\label{eq:bad}\n$$\n"
-    result = build(tmp_path, {"a.md": page})
-    assert_build_fails(result, "a.md", "\\notamacro")
-    assert_build_fails(result, "a.md", "\\frac{1}{")
-
-
-def test_restate_of_unknown_label_fails(tmp_path: Path) -> None:
-    page = "# A\n\n$$\n\\restate{eq:ghost} x = 1\n$$\n"
-    result = build(tmp_path, {"a.md": page})
-    assert_build_fails(result, "a.md", "eq:ghost")
-
-
-def test_label_on_unnumbered_page_fails(tmp_path: Path) -> None:
-    page = "---\nunnumbered: true\n---\n# Home\n\n$$\nx = 1 \\label{eq:homeless}\n$$\n"
-    result = build(tmp_path, {"index.md": page})
-    assert_build_fails(result, "index.md", "eq:homeless")
+@pytest.mark.parametrize(
+    "needles",
+    [
+        pytest.param(("eqref.md", "eq:nowhere"), id="unknown-eqref"),
+        pytest.param(("in-math.md", "eq:nothere"), id="unknown-eqref-in-math"),
+        pytest.param(("no-label.md", "x^2 + y^2 = z^2"), id="display-without-label"),
+        pytest.param(("two-labels.md", "exactly one"), id="display-with-two-labels"),
+        pytest.param(("second.md", "eq:twice", "first.md"), id="duplicate-label"),
+        pytest.param(("tex.md", "\\notamacro"), id="tex-error-in-display"),
+        pytest.param(("tex.md", "\\frac{1}{"), id="tex-error-inline"),
+        pytest.param(("restate.md", "eq:ghost"), id="restate-of-unknown-label"),
+        pytest.param(("index.md", "eq:homeless"), id="label-on-unnumbered-page"),
+    ],
+)
+def test_broken_page_fails_naming_page_and_cause(broken: Build, needles: tuple[str, ...]) -> None:
+    assert_build_fails(broken, *needles)
 
 
 # ---------------------------------------------------------------------------------------

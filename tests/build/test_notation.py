@@ -286,18 +286,6 @@ def test_the_notation_page_gives_each_symbol_one_meaning() -> None:
     )
 
 
-@pytest.mark.parametrize("page", pages(), ids=lambda p: str(p.relative_to(DOCS)))
-def test_every_symbol_of_a_display_is_on_the_notation_page(page: Path) -> None:
-    listed = set().union(*(found for found, _ in notation_rows()))
-    missing: dict[str, str] = {}
-    for tex in display_math(page.read_text(encoding="utf-8")):
-        for symbol in sorted(symbols(tex) - listed):
-            missing.setdefault(symbol, " ".join(tex.split())[:90])
-    assert not missing, f"{page.name}: symbols not on docs/notation.md:\n" + "\n".join(
-        f"  {s}   in: {where}" for s, where in missing.items()
-    )
-
-
 FENCES = re.compile(r"^([ \t]*)(`{3,}|~{3,}).*?^\1\2[ \t]*$", re.DOTALL | re.MULTILINE)
 DISPLAY = re.compile(r"\$\$(.+?)\$\$", re.DOTALL)
 CODE_SPAN = re.compile(r"`[^`\n]+`")
@@ -309,15 +297,21 @@ def prose_inline_math(markdown: str) -> list[str]:
     return inline_math(CODE_SPAN.sub(" ", body))
 
 
+#: The math of a page, displays and inline (each formula as it is quoted in a failure).
+MATH = {"display": (display_math, "{}"), "inline": (prose_inline_math, "${}$")}
+
+
+@pytest.mark.parametrize("kind", list(MATH))
 @pytest.mark.parametrize("page", pages(), ids=lambda p: str(p.relative_to(DOCS)))
-def test_every_symbol_of_inline_math_is_on_the_notation_page(page: Path) -> None:
+def test_every_symbol_of_the_math_is_on_the_notation_page(page: Path, kind: str) -> None:
+    math_of, quoted = MATH[kind]
     listed = set().union(*(found for found, _ in notation_rows()))
     missing: dict[str, str] = {}
-    for tex in prose_inline_math(page.read_text(encoding="utf-8")):
+    for tex in math_of(page.read_text(encoding="utf-8")):
         for symbol in sorted(symbols(tex) - listed):
             missing.setdefault(symbol, " ".join(tex.split())[:90])
     assert not missing, f"{page.name}: symbols not on docs/notation.md:\n" + "\n".join(
-        f"  {s}   in: ${where}$" for s, where in missing.items()
+        f"  {s}   in: {quoted.format(where)}" for s, where in missing.items()
     )
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ast
 import re
+import shutil
 import subprocess
 from collections.abc import Iterator
 from pathlib import Path
@@ -60,6 +61,38 @@ def test_ruff_format() -> None:
 def test_mypy_strict() -> None:
     # One run over src/ and scripts/ (pyproject.toml's files), strict, from one import root.
     run([tool("mypy"), "--no-incremental"])
+
+
+#: The pairs of places sharing six or more lines that issue 24 counted (its target: 12).
+DUPLICATES_COUNTED = 29
+#: The count when this test last went down: a change that adds a pair fails here; one
+#: that removes pairs lowers it.
+DUPLICATES_CEILING = 20
+DUPLICATES_LINE_RE = re.compile(r"^(?:(?P<count>\d+) pairs? of places|no duplicates)")
+
+
+def test_duplicated_code_is_counted(build_report: list[str]) -> None:
+    # The developers' `duplicates` command, where it is installed (it is not a dependency).
+    command = shutil.which("duplicates")
+    if command is None:
+        pytest.skip("the `duplicates` command is not on PATH: nothing counts duplicated code")
+    proc = subprocess.run(
+        [command, "--repo", str(ROOT), "--most", "200", "--seconds", "120"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=180,
+    )
+    output = proc.stdout.strip()
+    found = DUPLICATES_LINE_RE.match(output)
+    assert found is not None, output
+    assert "incomplete:" not in output, output
+    count = int(found.group("count") or 0)
+    build_report.append(
+        f"duplicated code: {count} pairs of places share 6 or more lines of the same shape "
+        f"(issue 24 counted {DUPLICATES_COUNTED}, target 12; `duplicates --most 200` lists them)"
+    )
+    assert count <= DUPLICATES_CEILING, output
 
 
 def sys_path_edits(folders: list[Path]) -> list[str]:

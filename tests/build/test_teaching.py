@@ -27,6 +27,7 @@ from typing import Any
 import pytest
 import yaml
 
+from helpers import nav_files
 from rodrigues_site.hooks import exercises as exercises_hook
 from rodrigues_site.hooks import teaching
 from rodrigues_site.hooks.site_rules import FENCE_RE, chapter_numbers
@@ -45,20 +46,7 @@ def nav_uris() -> list[str]:
 
     Loader.add_multi_constructor("", lambda loader, suffix, node: None)
     config = yaml.load((ROOT / "mkdocs.yml").read_text(encoding="utf-8"), Loader=Loader)
-    out: list[str] = []
-
-    def walk(item: Any) -> None:
-        if isinstance(item, str) and item.endswith(".md"):
-            out.append(item)
-        elif isinstance(item, list):
-            for child in item:
-                walk(child)
-        elif isinstance(item, dict):
-            for child in item.values():
-                walk(child)
-
-    walk(config["nav"])
-    return out
+    return nav_files(config["nav"])
 
 
 @pytest.fixture(scope="module")

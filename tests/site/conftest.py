@@ -39,7 +39,14 @@ from typing import Any
 import pytest
 import yaml
 
-from helpers import CHROMIUM, PATIENCE, chromium_executable, deck_pages
+from helpers import (
+    CHROMIUM,
+    PATIENCE,
+    chromium_executable,
+    deck_pages,
+    mkdocs_build,
+    nav_files,
+)
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -94,20 +101,7 @@ def all_pages() -> list[str]:
 
 def nav_pages() -> list[str]:
     """The nav's Markdown files in nav order, as built HTML names."""
-    out: list[str] = []
-
-    def walk(item: Any) -> None:
-        if isinstance(item, str) and item.endswith(".md"):
-            out.append(item[: -len(".md")] + ".html")
-        elif isinstance(item, list):
-            for child in item:
-                walk(child)
-        elif isinstance(item, dict):
-            for child in item.values():
-                walk(child)
-
-    walk(CONFIG.get("nav", []))
-    return out
+    return [name.removesuffix(".md") + ".html" for name in nav_files(CONFIG.get("nav", []))]
 
 
 @pytest.fixture(scope="session")
@@ -177,18 +171,8 @@ class BuiltSite:
 
 def build_site(destination: Path, *, env_extra: dict[str, str] | None = None) -> BuiltSite:
     """``mkdocs build --strict`` of the real project into ``destination``; fail on any warning."""
-    env = {**os.environ, "NO_MKDOCS_2_WARNING": "1", **(env_extra or {})}
     start = time.perf_counter()
-    proc = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(destination)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        encoding="utf-8",
-        env=env,
-        check=False,
-        timeout=900,
-    )
+    proc = mkdocs_build(ROOT, destination, env=env_extra, timeout=900)
     seconds = time.perf_counter() - start
     log = proc.stdout + proc.stderr
     if proc.returncode != 0:
