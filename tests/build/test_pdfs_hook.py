@@ -27,7 +27,7 @@ PAGES = {
     "api/beta.html": '<article><h1 id="beta"><span class="chapter-number">2</span> Beta</h1>'
     "<p>Text.</p></article>",
     "cite.html": '<article><h1 id="cite">Cite</h1><p>Text.</p></article>',
-    "print_page.html": "<article><h1>Everything</h1></article>",
+    # The book's page (print_pdf.PRINT_PAGE) is written by the printer, not by the build.
 }
 
 
@@ -41,7 +41,7 @@ def site(tmp_path: Path) -> Path:
 def test_documents_are_the_book_and_each_chapter(tmp_path: Path) -> None:
     found = print_pdf.documents(site(tmp_path))
     assert [(d.page, d.pdf, d.chapters) for d in found] == [
-        ("print_page.html", "rodrigues.pdf", None),
+        ("book.html", "rodrigues.pdf", None),
         ("alpha.html", "alpha.pdf", ("alpha.html",)),
         ("api/beta.html", "api/beta.pdf", ("api/beta.html",)),
     ]
