@@ -2,29 +2,37 @@ r"""MkDocs hook: a reveal.js slide deck for every lecture of the teaching plan, 
 
 One job: the decks. For each lecture of ``docs/data/teaching.yml`` (read by the teaching
 hook), ``slides/PLAN-lecture-N.html`` holds a title slide (the lecture, its chapters and
-objectives), one slide per section taught with the section's numbered equations as the page
+objectives), one slide per section taught with the section's marked equations as the page
 renders them (the same numbers, each linking back to its anchor on the page) and the
-section's opening paragraph as speaker notes, a slide for each of its figures (the SVG of
-the reader's palette; an interactive figure by its static counterpart), a slide of the
-exercises by number, and a last
-slide "Before next time". reveal.js comes from ``node_modules`` (the lock file's version) and
-is served with the site under ``assets/reveal/``: nothing is loaded from elsewhere, and a deck
-opens from the file system as well as from a server. The light and the dark theme follow the
-reader's system palette.
+section's opening paragraph as speaker notes, a slide for each of its marked figures (the SVG
+of the reader's palette), a slide of the exercises by number, and a last slide "Before next
+time". reveal.js comes from ``node_modules`` (the lock file's version) and is served with the
+site under ``assets/reveal/``: nothing is loaded from elsewhere, and a deck opens from the
+file system as well as from a server. The light and the dark theme follow the reader's system
+palette; a phone held upright gets a narrow slide instead of the 16:9 one scaled to a third;
+``?print-pdf`` lays the deck out as 1280 x 720 pages, one a slide (``print_pdf`` prints it).
+
+Which equations and figures become slides is written in the page: a line ``<!-- slide -->``
+right before a display ``$$`` (with its ``\label``) or a ``<figure id="fig-...">``. The hook
+removes the line before Markdown sees it, so the page is built exactly as without it.
 
 * ``on_files``: reveal.js, its notes plugin and its two themes join the site's files.
+* ``on_page_markdown`` (before the other hooks): the markers are read and removed.
 * ``on_page_content`` (after the math, figure and exercise hooks): the sections of each page
-  that a lecture teaches are kept, with their equations and first paragraph.
+  that a lecture teaches are kept, with their marked equations and figures and their first
+  paragraph; a line under the chapter's title links the decks of the lectures that teach it.
 * ``on_post_build``: the decks are written.
 
 Warnings (so that ``mkdocs build --strict`` fails): a reveal.js file missing from
-``node_modules``, a section of a lecture that the page does not have.
+``node_modules``, a section of a lecture that the page does not have, a malformed marker
+(its page, line and text named), a marked equation or figure that the page does not show.
 """
 
 from __future__ import annotations
 
 import html
 import logging
+import posixpath
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -35,6 +43,7 @@ from mkdocs.structure.files import File, Files
 from mkdocs.structure.pages import Page
 
 from rodrigues_site.hooks import exercises, teaching
+from rodrigues_site.hooks.site_rules import FENCE_RE
 from rodrigues_site.paths import ROOT
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.slides")
@@ -51,9 +60,18 @@ ASSETS = {
 }
 KATEX_CSS = "assets/katex/katex.min.css"
 
+#: The marker, exactly: a line of its own (indented as the block it marks).
+MARKER = "<!-- slide -->"
+#: Any comment that looks like a marker, well formed or not, with the line break after it.
+MARKER_LIKE_RE = re.compile(r"^([ \t]*)<!--[ \t]*slides?\b(.*?)-->[ \t]*(?:\n|$)",
+                            re.MULTILINE | re.IGNORECASE)  # fmt: skip
+LABEL_RE = re.compile(r"\\label\{(eq:[^}]+)\}")
+FIGURE_ID_RE = re.compile(r'^<figure\b[^>]*\bid="(fig-[^"]+)"')
+
 H2_RE = re.compile(r'<h2\b[^>]*\bid="([^"]+)"[^>]*>')
+H1_END_RE = re.compile(r"</h1>")
 EQUATION_RE = re.compile(
-    r'<div class="equation" id="(eq-[^"]+)" data-label="[^"]+" data-number="([^"]+)">.*?</div>',
+    r'<div class="equation" id="(eq-[^"]+)" data-label="([^"]+)" data-number="([^"]+)">.*?</div>',
     re.DOTALL,
 )
 # The page's copy, permalink and code buttons, and the number it repeats under a phone's
@@ -65,6 +83,72 @@ FIGURE_NUMBER_RE = re.compile(r'<span class="figure-number">Figure ([^:<]+):')
 IMG_RE = re.compile(r"<img\b[^>]*>")
 ATTR_RE = re.compile(r'([\w-]+)="([^"]*)"')
 HREF_RE = re.compile(r'href="([^"]*)"')
+#: The chapter's objectives as the page renders them (math typeset), in page order.
+GIVES_RE = re.compile(
+    r"<strong>Gives:</strong> after this chapter you can</p>\s*<ul>(.*?)</ul>", re.DOTALL
+)
+ITEM_RE = re.compile(r"<li>(.*?)</li>", re.DOTALL)
+
+
+class MarkerError(ValueError):
+    """A slide marker that names nothing; the message gives the page, the line and why."""
+
+
+def read_markers(markdown: str, where: str) -> tuple[str, list[str]]:
+    """The page's Markdown without its slide markers, and what they mark, in page order.
+
+    A marker is the line ``<!-- slide -->`` right before a display equation (its ``\\label``,
+    ``eq:...``, is what it marks) or a ``<figure>`` (its ``id``, ``fig-...``). The marker's
+    line is removed whole, so the Markdown is the page's as if it had never been written.
+    Markers inside fenced code are text, and stay. Raises :class:`MarkerError` naming the page
+    ``where``, the line and the marker for anything else that looks like one.
+    """
+    fences = [(m.start(), m.end()) for m in FENCE_RE.finditer(markdown)]
+    marked: list[str] = []
+    kept: list[str] = []
+    last = 0
+    for match in MARKER_LIKE_RE.finditer(markdown):
+        if any(start <= match.start() < end for start, end in fences):
+            continue
+        line = markdown.count("\n", 0, match.start()) + 1
+        text = match.group(0).strip()
+        if text != MARKER:
+            msg = f"{where}, line {line}: malformed slide marker {text!r}; write {MARKER!r}"
+            raise MarkerError(msg)
+        rest = markdown[match.end() :].lstrip("\n")
+        block = rest.lstrip(" \t")
+        found: str | None = None
+        if block.startswith("$$"):
+            end = block.find("$$", 2)
+            labels = LABEL_RE.findall(block[2:end] if end > 0 else "")
+            if len(labels) != 1:
+                msg = (
+                    f"{where}, line {line}: {MARKER} marks a display without a \\label "
+                    "of its own (a \\restate is shown where its label is)"
+                )
+                raise MarkerError(msg)
+            found = labels[0]
+        elif block.startswith("<figure"):
+            figure = FIGURE_ID_RE.match(block)
+            if figure is None:
+                msg = f'{where}, line {line}: {MARKER} marks a <figure> without id="fig-..."'
+                raise MarkerError(msg)
+            found = figure.group(1)
+        else:
+            after = block.split("\n", 1)[0][:60]
+            msg = (
+                f"{where}, line {line}: {MARKER} must stand right before a display equation "
+                f"($$) or a <figure>; it stands before {after!r}"
+            )
+            raise MarkerError(msg)
+        if found in marked:
+            msg = f"{where}, line {line}: {found} is marked twice"
+            raise MarkerError(msg)
+        marked.append(found)
+        kept.append(markdown[last : match.start()])
+        last = match.end()
+    kept.append(markdown[last:])
+    return "".join(kept), marked
 
 
 @dataclass
@@ -87,6 +171,10 @@ class Section:
 class State:
     sections: dict[tuple[str, str], Section] = field(default_factory=dict)
     urls: dict[str, str] = field(default_factory=dict)
+    #: For each page, what its markers mark (equation labels, figure ids), in page order.
+    marked: dict[str, list[str]] = field(default_factory=dict)
+    #: For each chapter, its objectives' HTML as its page shows them.
+    objectives: dict[str, list[str]] = field(default_factory=dict)
 
 
 STATE = State()
@@ -95,6 +183,8 @@ STATE = State()
 def on_files(files: Files, config: Any) -> Files:
     STATE.sections.clear()
     STATE.urls.clear()
+    STATE.marked.clear()
+    STATE.objectives.clear()
     for uri, name in ASSETS.items():
         path = REVEAL_DIST / name
         if not path.is_file():
@@ -129,7 +219,7 @@ def _relink(fragment: str, page_url: str) -> str:
 
 
 def _figures(body: str) -> list[Figure]:
-    """The section's figures with both palettes' SVGs (an interactive one by its static SVG)."""
+    """The section's figures with both palettes' SVGs (an interactive one has none)."""
     out: list[Figure] = []
     for match in FIGURE_RE.finditer(body):
         number = FIGURE_NUMBER_RE.search(match.group(2))
@@ -143,12 +233,60 @@ def _figures(body: str) -> list[Figure]:
     return out
 
 
-def _copy(equation: str, anchor: str) -> str:
+def _equations(body: str) -> list[tuple[str, str, str, str]]:
+    """The displays of a piece of a page as the math hook rendered them: (anchor, label,
+    number, HTML). The one place this hook reads the math hook's work, so that it can move
+    to a registry of labels without touching the rest."""
+    return [(m.group(1), m.group(2), m.group(3), m.group(0)) for m in EQUATION_RE.finditer(body)]
+
+
+def _copy(equation: str, anchor: str, number: str) -> str:
     """A page's equation for a slide: the page's anchor and label stay the page's own."""
     start = equation.index(">") + 1
-    number = re.search(r'data-number="([^"]+)"', equation[:start])
-    head = f'<div class="deck-equation" data-source="{anchor}" data-number="{number.group(1) if number else ""}">'
+    head = f'<div class="deck-equation" data-source="{anchor}" data-number="{number}">'
     return head + TOOLS_RE.sub("", equation[start:])
+
+
+# Before the other hooks' Markdown events: none of them is to see a marker.
+@event_priority(100)
+def on_page_markdown(markdown: str, page: Page, config: Any, files: Files) -> str:
+    """Read the page's slide markers and remove them, before any other hook sees the page."""
+    try:
+        text, marked = read_markers(markdown, f"docs/{page.file.src_uri}")
+    except MarkerError as error:
+        log.warning("%s", error)
+        return MARKER_LIKE_RE.sub("", markdown)
+    STATE.marked[page.file.src_uri] = marked
+    return text
+
+
+def lectures_of(uri: str) -> list[tuple[dict[str, Any], int, bool]]:
+    """The lectures that show sections of page ``uri``: (plan, number, revision only)."""
+    found = []
+    for plan in teaching.STATE.data.get("plans") or []:
+        for index, lecture in enumerate(plan.get("lectures") or [], start=1):
+            parts = [p for p in lecture.get("parts") or [] if p.get("page") == uri]
+            if parts:
+                found.append((plan, index, all(p.get("recap") for p in parts)))
+    return found
+
+
+def deck_title(plan: dict[str, Any], index: int) -> str:
+    """How a deck is named in links: "lecture 3 of the two-week module"."""
+    return f"lecture {index} of {html.escape(str(plan['title']).lower())}"
+
+
+def decks_line(uri: str, page_url: str) -> str:
+    """The line under a chapter's title that links the decks of the lectures teaching it."""
+    here = posixpath.dirname(page_url) or "."
+    links = []
+    for plan, index, recap in lectures_of(uri):
+        target = posixpath.relpath(teaching.deck_name(str(plan["id"]), index), here)
+        links.append(
+            f'<a class="deck-link" href="{target}">{deck_title(plan, index)}</a>'
+            + (" (revision)" if recap else "")
+        )
+    return f'<p class="chapter-slides">Slides: {" · ".join(links)}</p>' if links else ""
 
 
 @event_priority(0)
@@ -157,17 +295,40 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
     if uri not in _taught():
         return html_text
     STATE.urls[uri] = page.url
+    marked = STATE.marked.get(uri, [])
+    shown: set[str] = set()
     heads = list(H2_RE.finditer(html_text))
     for i, head in enumerate(heads):
         body = html_text[head.end() : heads[i + 1].start() if i + 1 < len(heads) else None]
+        chosen = [e for e in _equations(body) if e[1] in marked]
         equations = [
-            (m.group(1), m.group(2), _relink(_copy(m.group(0), m.group(1)), page.url))
-            for m in EQUATION_RE.finditer(body)
+            (anchor, number, _relink(_copy(tex, anchor, number), page.url))
+            for anchor, _, number, tex in chosen
         ]
+        figures = [f for f in _figures(body) if f.anchor in marked]
+        shown |= {label for _, label, _, _ in chosen} | {f.anchor for f in figures}
         first = PARAGRAPH_RE.search(body)
         notes = _relink(first.group(1), page.url) if first else ""
-        STATE.sections[(uri, head.group(1))] = Section(equations, notes, _figures(body))
-    return html_text
+        STATE.sections[(uri, head.group(1))] = Section(equations, notes, figures)
+    gives = GIVES_RE.search(html_text)
+    if gives:
+        STATE.objectives[uri] = [
+            _relink(item.strip().rstrip(";."), page.url) for item in ITEM_RE.findall(gives[1])
+        ]
+    for item in marked:
+        if item not in shown:
+            log.warning(
+                "docs/%s: %s marks %s, which the page shows in no section (or, for a figure, "
+                "without a static SVG)",
+                uri,
+                MARKER,
+                item,
+            )
+    line = decks_line(uri, page.url)
+    found = H1_END_RE.search(html_text)
+    if found is None or not line:
+        return html_text
+    return html_text[: found.end()] + line + html_text[found.end() :]
 
 
 def _slide(title: str, body: str, notes: str = "") -> str:
@@ -185,6 +346,13 @@ def _exercise_links(labels: list[str]) -> str:
             f"Exercise {number}</a>"
         )
     return ", ".join(links)
+
+
+def _objectives(uri: str) -> list[str]:
+    """A chapter's objectives as its page renders them, else as the teaching hook read them."""
+    texts = [text for text, _ in teaching.STATE.matched.get(uri, [])]
+    rendered = STATE.objectives.get(uri, [])
+    return rendered if len(rendered) == len(texts) else [html.escape(t) for t in texts]
 
 
 def deck(plan: dict[str, Any], index: int) -> str:
@@ -213,7 +381,9 @@ def deck(plan: dict[str, Any], index: int) -> str:
             f'<a class="slide-source" href="../{url}#{ident}">'
             f"{html.escape(heading.replace('`', ''))}</a>"
         )
-        equations = section.equations or [("", "", "")]
+        # A section without a marked equation has a slide of its title (and notes), unless
+        # its figures' slides carry them.
+        equations = section.equations or ([] if section.figures else [("", "", "")])
         # Two equations a slide at most, so that a 16:9 slide holds them at a readable size.
         for start in range(0, len(equations), 2):
             body = "".join(
@@ -237,9 +407,7 @@ def deck(plan: dict[str, Any], index: int) -> str:
         f"<li>{html.escape(teaching.chapter_name(teaching.STATE.chapters[uri]))}</li>"
         for uri in taught
     )
-    objectives = "".join(
-        f"<li>{text}</li>" for uri in taught for text, _ in teaching.STATE.matched.get(uri, [])
-    )
+    objectives = "".join(f"<li>{text}</li>" for uri in taught for text in _objectives(uri))
     opening = _slide(
         title,
         f'<p class="slide-plan">{html.escape(str(plan["title"]))}</p><ul>{chapters}</ul>',
@@ -261,7 +429,7 @@ def deck(plan: dict[str, Any], index: int) -> str:
         + after,
     )
     body = "".join([opening, goals, *slides, work, closing])
-    return TEMPLATE.format(title=title, slides=body, katex=KATEX_CSS)
+    return TEMPLATE.format(title=title, name=deck_title(plan, index), slides=body, katex=KATEX_CSS)
 
 
 TEMPLATE = """<!DOCTYPE html>
@@ -270,6 +438,7 @@ TEMPLATE = """<!DOCTYPE html>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>{title}</title>
+<meta name="rodrigues-deck" content="{name}">
 <link rel="stylesheet" href="../assets/reveal/reset.css">
 <link rel="stylesheet" href="../assets/reveal/reveal.css">
 <link rel="stylesheet" href="../assets/reveal/theme/white.css" media="(prefers-color-scheme: light)">
@@ -284,6 +453,17 @@ TEMPLATE = """<!DOCTYPE html>
 .reveal .katex-display {{ margin: 0.3em 0; }}
 .reveal .deck-figure img {{ max-height: 430px; margin: 0; }}
 .reveal .deck-figure figcaption {{ font-size: 0.5em; }}
+.reveal .deck-pdf {{ font-size: 0.5em; }}
+/* A phone held upright: a narrow slide, and an equation wider than it shrunk (by the script
+   below) or, past half size, scrolled sideways; its number is the link under it, as on the
+   page's narrow equations (KaTeX's tag would sit on top of a wide formula). */
+.deck-narrow .reveal {{ font-size: 30px; }}
+.deck-narrow .reveal .katex-display .katex-tag {{ display: none; }}
+.deck-narrow .reveal .slide-eqref {{ font-size: 0.6em; }}
+.deck-narrow .reveal h2 {{ font-size: 1.2em; }}
+.deck-narrow .reveal .slide-equation {{ font-size: 0.9em; }}
+.deck-narrow .reveal .katex-display {{ overflow-x: auto; overflow-y: hidden; padding: 0.1em 0; }}
+.deck-narrow .reveal .deck-figure img {{ max-width: 100%; max-height: 600px; }}
 </style>
 </head>
 <body>
@@ -293,7 +473,46 @@ TEMPLATE = """<!DOCTYPE html>
 <script src="../assets/reveal/reveal.js"></script>
 <script src="../assets/reveal/plugin/notes.js"></script>
 <script>
-Reveal.initialize({{ hash: true, width: 1280, height: 720, plugins: [RevealNotes] }});
+// 16:9 slides of 1280 x 720. ?print-pdf lays them out as pages of exactly that size, one a
+// slide. A phone held upright gets narrow, tall slides in the scroll view: the 16:9 slide
+// would be scaled to a third of its size there, too small to read.
+const print = /print-pdf/i.test(window.location.search);
+const narrow = !print && window.matchMedia("(max-width: 600px) and (orientation: portrait)").matches;
+document.documentElement.classList.toggle("deck-narrow", narrow);
+// An equation wider than its slide, or so wide that its centred formula runs into its
+// number at the right, is shrunk to fit, to half its size at most (beyond, a phone scrolls it
+// sideways). Widths are compared as shown, so reveal.js's scaling cancels out.
+function fitEquations() {{
+  for (const display of document.querySelectorAll(".reveal .katex-display")) {{
+    const box = display.getBoundingClientRect().width;
+    const parts = [...display.querySelectorAll(".katex-html > .katex-base")].map((e) =>
+      e.getBoundingClientRect()
+    );
+    if (box === 0 || parts.length === 0 || display.style.fontSize) continue;
+    const formula = Math.max(...parts.map((r) => r.right)) - Math.min(...parts.map((r) => r.left));
+    const tag = display.querySelector(".katex-html > .katex-tag");
+    const number = tag ? tag.getBoundingClientRect().width : 0;
+    const ratio = box / (formula + 2.6 * number);
+    if (ratio < 1) display.style.fontSize = `${{Math.max(ratio, 0.5)}}em`;
+  }}
+}}
+Reveal.initialize({{
+  hash: true,
+  width: narrow ? 480 : 1280,
+  height: narrow ? 800 : 720,
+  margin: print ? 0 : 0.04,
+  view: narrow ? "scroll" : null,
+  scrollLayout: "compact",
+  pdfMaxPagesPerSlide: 1,
+  pdfSeparateFragments: false,
+  plugins: [RevealNotes],
+}}).then(fitEquations);
+Reveal.on("slidechanged", fitEquations);
+// print_pdf waits for this mark: the pages are laid out and their equations fitted.
+Reveal.on("pdf-ready", () => {{
+  fitEquations();
+  document.documentElement.dataset.deckPrint = "ready";
+}});
 </script>
 </body>
 </html>
