@@ -201,5 +201,5 @@ window.rodriguesPrint = (() => {
     }
   }
 
-  return { describe, prepare, fillPages };
+  return { describe, prepare, fillPages, absoluteLinks };
 })();

@@ -11,7 +11,10 @@ nav joined into one document (:mod:`rodrigues_site.book`, written into the site 
 ``--output`` says otherwise; each numbered chapter ``NAME.html`` is printed to ``NAME.pdf`` in
 ``--handouts`` (default: beside the page, so the PDF's address is the page's with ``.pdf``).
 With the handouts come each chapter's problem sheet, its section of the exercises page alone
-(exercises and hints, no solution), as ``NAME-exercises.pdf``, and the solutions book.
+(exercises and hints, no solution), as ``NAME-exercises.pdf``, and the solutions book; and
+each lecture's slide deck ``slides/PLAN-lecture-N.html`` as ``slides/PLAN-lecture-N.pdf``,
+16:9 pages of 1280 x 720 px, one a slide, as reveal.js lays them out for print
+(``?print-pdf``), with the page's scripts on.
 
 Each document gets, in headless Chromium driven by Playwright (over ``file://``, offline, with
 the pages' own scripts off):
@@ -80,6 +83,11 @@ SECTION_RE = re.compile(
     r'<span class="chapter-number">[^<]*</span>(?P<title>.*?)</h2>',
     re.DOTALL,
 )
+#: The folder of the lectures' decks (the slides hook writes them) and a deck's name for links.
+DECKS = "slides"
+DECK_NAME_RE = re.compile(r'<meta name="rodrigues-deck" content="([^"]*)">')
+#: A deck's page: 16:9, the size of the slide (the deck's reveal.js config, margin 0 in print).
+DECK_PAGE = {"width": 1280, "height": 720}
 #: Prints until every heading stays on the page the contents give it (two suffice: the
 #: contents' page column has a fixed width); a third is allowed for safety.
 MAX_PRINTS = 3
@@ -235,6 +243,22 @@ class Document:
     chapters: tuple[str, ...] | None
     #: the problem sheet it prints, a section of ``page``; None: the whole page.
     sheet: Sheet | None = None
+    #: a lecture's slides, printed by reveal.js one slide a page, not as a chapter is.
+    deck: bool = False
+
+
+def decks(site: Path) -> list[Document]:
+    """The lectures' slide decks of a built site, each to a PDF beside it, linked from the
+    pages that link the deck (the chapters it teaches, the lecture plan) and from the deck."""
+    found = []
+    for path in sorted((site / DECKS).glob("*.html")):
+        named = DECK_NAME_RE.search(path.read_text(encoding="utf-8"))
+        if named is None:
+            continue
+        page = path.relative_to(site).as_posix()
+        link = f"the slides of {html.unescape(named[1])}"
+        found.append(Document(page, page.removesuffix(".html") + ".pdf", link, (), deck=True))
+    return found
 
 
 def documents(site: Path) -> list[Document]:
@@ -256,7 +280,7 @@ def documents(site: Path) -> list[Document]:
     for name in solutions_books(site):
         found.append(Document(name, Path(name).with_suffix(".pdf").as_posix(), "the solutions",
                               (name,)))  # fmt: skip
-    return found
+    return found + decks(site)
 
 
 # ---------------------------------------------------------------------------------------
@@ -426,9 +450,13 @@ class Printer:
         # HTML; the contents are made here) and take most of
         # the time a page needs to load: they stay off.
         self.tabs = browser.new_context(java_script_enabled=False)
+        # A deck is laid out for print by reveal.js itself, in a window of the slide's size.
+        self.scripted: Any = None
 
     def close(self) -> None:
         self.tabs.close()
+        if self.scripted is not None:
+            self.scripted.close()
 
     def _open(self, name: str) -> Any:
         path = self.site / name
@@ -458,6 +486,66 @@ class Printer:
                 cff=citation(),
             )
         return self.context
+
+    def _site_context(self) -> Context:
+        """The context of every cover, read from the first chapter when no page gave it yet."""
+        if self.context is not None:
+            return self.context
+        found = chapters(self.site)
+        if not found:
+            msg = f"{self.site} has no numbered chapter to read the site's description from"
+            raise PrintError(msg)
+        name = found[0][1]
+        tab = self._open(name)
+        try:
+            return self._context(tab.evaluate("() => window.rodriguesPrint.describe()"), name)
+        finally:
+            tab.close()
+
+    def print_deck(self, name: str, output: Path) -> Printed:
+        """Print the deck ``name`` (``slides/PLAN-lecture-N.html``) to ``output``: one 16:9
+        page a slide, its links to the site's pages made absolute (or plain text)."""
+        start = time.perf_counter()
+        context = self._site_context()
+        path = self.site / name
+        if not path.is_file():
+            msg = f"{path} does not exist: build the site first (`mkdocs build`)"
+            raise PrintError(msg)
+        if self.scripted is None:
+            self.scripted = self.browser.new_context(viewport=DECK_PAGE)
+        tab = self.scripted.new_page()
+        try:
+            tab.goto(path.as_uri() + "?print-pdf", wait_until="load", timeout=300_000)
+            # The deck marks its print layout done (slides on pages, equations fitted).
+            tab.wait_for_function(
+                "document.documentElement.dataset.deckPrint === 'ready'", timeout=300_000
+            )
+            tab.evaluate("document.fonts.ready.then(() => true)")
+            tab.evaluate(SCRIPT.read_text(encoding="utf-8"))
+            tab.evaluate(
+                "(o) => window.rodriguesPrint.absoluteLinks(document.body, o.root, o.address)",
+                {"root": self.site.as_uri() + "/", "address": context.address},
+            )
+            title = f"{tab.title()} · {context.site_name}"
+            data: bytes = tab.pdf(prefer_css_page_size=True, print_background=True, tagged=True)
+        finally:
+            tab.close()
+        address = None if context.address is None else context.address + name
+        meta = {
+            "kind": "deck",
+            "title": title,
+            "author": context.authors(),
+            "subject": f"Lecture slides from {context.site_name}, version {context.version}"
+            + (f": printed from {address}." if address else "."),
+            "rights": context.copyright,
+            "keywords": ", ".join(str(k) for k in context.cff.get("keywords", [])),
+            "creator": "scripts/rodrigues_site/print_pdf.py with reveal.js and Chromium "
+            + self.browser.version,
+            "version": context.version,
+        }
+        output.parent.mkdir(parents=True, exist_ok=True)
+        pages = finish(data, output, [], meta)
+        return Printed(output, pages, time.perf_counter() - start, [], title)
 
     def print(self, name: str, output: Path, sheet: Sheet | None = None) -> Printed:
         """Print the book (:data:`PRINT_PAGE`, once written), one page, or one problem sheet
@@ -561,10 +649,12 @@ def print_all(
     chromium: str | None = None,
     *,
     with_handouts: bool = True,
+    with_decks: bool = True,
     browser: Any = None,
 ) -> list[Printed]:
     """Print the book to ``output`` and every other document of :func:`documents` to
-    ``handouts/PDF`` (each chapter to ``handouts/NAME.pdf``).
+    ``handouts/PDF`` (each chapter to ``handouts/NAME.pdf``; the decks unless not
+    ``with_decks``).
 
     ``output`` defaults to ``site/rodrigues.pdf`` and ``handouts`` to ``site``; ``browser``
     is a running Playwright Chromium to use instead of starting one. Raises
@@ -578,7 +668,14 @@ def print_all(
         raise PrintError(msg)
     if browser is None:
         with launch(chromium) as own:
-            return print_all(site, output, handouts, with_handouts=with_handouts, browser=own)
+            return print_all(
+                site,
+                output,
+                handouts,
+                with_handouts=with_handouts,
+                with_decks=with_decks,
+                browser=own,
+            )
     printer = Printer(site, browser)
     try:
         done = []
@@ -593,6 +690,9 @@ def print_all(
                     done.append(printer.print(PRINT_PAGE, output))
                 finally:
                     written.unlink()
+            elif document.deck:
+                if with_handouts and with_decks:
+                    done.append(printer.print_deck(document.page, handouts / document.pdf))
             elif with_handouts:
                 done.append(printer.print(document.page, handouts / document.pdf, document.sheet))
     finally:

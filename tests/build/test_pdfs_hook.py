@@ -6,7 +6,9 @@ The documents are the book and one handout per numbered chapter, found in the bu
 the printer finds them; each chapter's title is followed by its notebook's line, then by the
 line of its PDFs (its own and the book), whose links resolve from the page to the PDF's path;
 a page with no chapter number gets none, and a plain build (``extra.pdf`` false) prints and
-links nothing.
+links nothing. A lecture's deck (``slides/*.html``, named by its ``rodrigues-deck`` meta) is a
+document too, linked on its own title slide and after every link to it on another page (the
+lecture plan, the chapters it teaches), and under no chapter's title.
 """
 
 from __future__ import annotations
@@ -27,8 +29,12 @@ PAGES = {
     "api/beta.html": '<article><h1 id="beta"><span class="chapter-number">2</span> Beta</h1>'
     "<p>Text.</p></article>",
     "cite.html": '<article><h1 id="cite">Cite</h1><p>Text.</p></article>',
-    "print_page.html": "<article><h1>Everything</h1></article>",
+    "book.html": "<article><h1>Everything</h1></article>",
 }
+DECK = (
+    '<head><meta name="rodrigues-deck" content="lecture 2 of the module"></head>'
+    '<section><h2>Lecture 2</h2><p class="slide-plan">The module</p></section>'
+)
 
 
 def site(tmp_path: Path) -> Path:
@@ -41,7 +47,7 @@ def site(tmp_path: Path) -> Path:
 def test_documents_are_the_book_and_each_chapter(tmp_path: Path) -> None:
     found = print_pdf.documents(site(tmp_path))
     assert [(d.page, d.pdf, d.chapters) for d in found] == [
-        ("print_page.html", "rodrigues.pdf", None),
+        ("book.html", "rodrigues.pdf", None),
         ("alpha.html", "alpha.pdf", ("alpha.html",)),
         ("api/beta.html", "api/beta.pdf", ("api/beta.html",)),
     ]
@@ -80,3 +86,40 @@ def test_a_plain_build_prints_and_links_nothing(
     pdfs.on_post_build({"extra": {"pdf": "1"}, "site_dir": str(root)})
     assert calls == [root]
     assert "chapter-pdf" in (root / "alpha.html").read_text(encoding="utf-8")
+
+
+def test_a_deck_is_linked_on_its_title_slide_and_beside_each_link_to_it(tmp_path: Path) -> None:
+    root = site(tmp_path)
+    (root / "slides").mkdir()
+    (root / "slides/module-lecture-2.html").write_text(DECK, encoding="utf-8")
+    (root / "slides/notes.html").write_text("<p>Not a deck.</p>", encoding="utf-8")
+    plan = (
+        "<p><a href='slides/module-lecture-2.html'>the deck</a>; <a href=\"alpha.html\">a</a></p>"
+    )
+    (root / "teaching.html").write_text(plan, encoding="utf-8")
+    (root / "api/gamma.html").write_text(
+        '<p><a class="deck-link" href="../slides/module-lecture-2.html">lecture 2</a></p>',
+        encoding="utf-8",
+    )
+    documents = print_pdf.documents(root)
+    decks = [d for d in documents if d.deck]
+    assert [(d.page, d.pdf, d.chapters) for d in decks] == [
+        ("slides/module-lecture-2.html", "slides/module-lecture-2.pdf", ())
+    ]
+    assert decks[0].link == "the slides of lecture 2 of the module"
+    assert pdfs.link_decks(root, documents) == 3
+    deck = (root / "slides/module-lecture-2.html").read_text(encoding="utf-8")
+    assert re.search(
+        r'<p class="slide-plan">The module</p><p class="deck-pdf">'
+        r'<a href="module-lecture-2.pdf" download>',
+        deck,
+    )
+    teaching = (root / "teaching.html").read_text(encoding="utf-8")
+    assert 'the deck</a> (<a href="slides/module-lecture-2.pdf" download>PDF</a>);' in teaching
+    assert teaching.count("PDF") == 1
+    gamma = (root / "api/gamma.html").read_text(encoding="utf-8")
+    assert '(<a href="../slides/module-lecture-2.pdf" download>PDF</a>)' in gamma
+    # Under no chapter's title: the chapter's line of PDFs lists the book and its own only.
+    pdfs.link_documents(root, documents)
+    alpha = (root / "alpha.html").read_text(encoding="utf-8")
+    assert "slides" not in re.findall(r'class="chapter-pdf">.*?</p>', alpha)[0]

@@ -296,7 +296,10 @@ def printed(site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFacto
     out = tmp_path_factory.mktemp("pdf")
     module = load_print_pdf()
     try:
-        return module.print_all(site_dir, out / "rodrigues.pdf", out, browser=browser)
+        # The decks' PDFs are tested by tests/site/test_slides_pdf.py (slow).
+        return module.print_all(
+            site_dir, out / "rodrigues.pdf", out, with_decks=False, browser=browser
+        )
     except module.PrintError as error:
         pytest.fail(f"scripts/rodrigues_site/print_pdf.py failed: {error}", pytrace=False)
 

@@ -1,0 +1,83 @@
+"""The lectures' slides as PDFs (``slides/PLAN-lecture-N.pdf``, what ``make pdf`` publishes).
+
+Every deck of the plan is printed by ``rodrigues_site.print_pdf`` (reveal.js's print layout
+in Chromium): its pages are 16:9, there is one page per slide of the deck, and the text of
+the PDF carries every equation number the deck's slides show, in slide order.
+
+Slow (every deck is printed: about a minute and a half for the twelve on a two-core machine).
+A site built by ``make pdf`` already holds the PDFs beside the decks; with
+``RODRIGUES_SITE_DIR`` pointing at it, those are read instead of printed anew, in seconds.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from helpers import PATIENCE, deck_pages
+
+pytestmark = pytest.mark.slow
+
+DECKS = deck_pages()
+
+
+@pytest.fixture(scope="module")
+def deck_pdfs(
+    site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFactory
+) -> dict[str, Path]:
+    """Each deck's PDF: the one the site publishes if it was built with them, else printed."""
+    from rodrigues_site import print_pdf
+
+    found = {deck: site_dir / deck.replace(".html", ".pdf") for deck in DECKS}
+    if all(path.is_file() for path in found.values()):
+        return found
+    out = tmp_path_factory.mktemp("decks")
+    printer = print_pdf.Printer(site_dir, browser)
+    try:
+        for document in print_pdf.decks(site_dir):
+            printer.print_deck(document.page, out / document.pdf)
+    finally:
+        printer.close()
+    return {deck: out / deck.replace(".html", ".pdf") for deck in DECKS}
+
+
+def pdf_text(path: Path) -> list[str]:
+    """The text of each page (poppler's pdftotext)."""
+    if shutil.which("pdftotext") is None:
+        pytest.fail("pdftotext is missing: `make browser` installs poppler-utils", pytrace=False)
+    proc = subprocess.run(
+        ["pdftotext", "-layout", "-enc", "UTF-8", str(path), "-"],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=PATIENCE,
+    )
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout.split("\f")
+
+
+@pytest.mark.parametrize("deck", DECKS)
+def test_a_deck_pdf_is_16_by_9_one_page_a_slide_with_its_numbers(
+    deck: str, deck_pdfs: dict[str, Path], site: Any
+) -> None:
+    import pikepdf
+
+    path = deck_pdfs[deck]
+    assert path.is_file(), f"no PDF printed for {deck}"
+    slides = site.page(deck).root.find_all("section")
+    with pikepdf.open(path) as pdf:
+        sizes = {tuple(float(v) for v in page.mediabox) for page in pdf.pages}
+        assert len(pdf.pages) == len(slides), (deck, len(pdf.pages), len(slides))
+    for x0, y0, x1, y1 in sizes:
+        # 16:9 exactly: 1280 x 720 CSS px are 960 x 540 pt.
+        assert (x1 - x0) * 9 == pytest.approx((y1 - y0) * 16), (deck, sizes)
+    pages = pdf_text(path)
+    for index, slide in enumerate(slides):
+        numbers = [e.attrs["data-number"] for e in slide.find_all("div", "deck-equation")]
+        text = " ".join(pages[index].split())
+        missing = [n for n in numbers if f"({n})" not in text]
+        assert not missing, f"{deck}, page {index + 1}: no {missing} in {text[:200]!r}"
