@@ -22,7 +22,8 @@ help:
 	@echo "make test    install what the tests need and run the whole test suite"
 	@echo "make build   build the site into site/ (no server)"
 	@echo "make pdf     build the site with its PDFs: the book site/rodrigues.pdf, each chapter site/NAME.pdf"
-	@echo "             (with its problem sheet, site/NAME-exercises.pdf, and site/solutions.pdf)"
+	@echo "             (with its problem sheet, site/NAME-exercises.pdf, and site/solutions.pdf),"
+	@echo "             and each lecture's slides, 16:9, site/slides/PLAN-lecture-N.pdf"
 	@echo "make weight  build the site, then measure what Chromium downloads for each page and how"
 	@echo "             fast it opens, as ratios to the 404 page (REPEAT=N: the median of N loads)"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
@@ -66,7 +67,8 @@ test: env browser
 	$(RUN) pytest --cov --cov-report=term-missing:skip-covered
 
 # The site with its PDFs, as the release publishes it: the book and one handout per chapter
-# (NAME.pdf beside NAME.html), printed by Chromium and linked under each chapter's title.
+# (NAME.pdf beside NAME.html), printed by Chromium and linked under each chapter's title, and
+# each lecture's deck (slides/PLAN-lecture-N.pdf, linked beside the deck's links).
 pdf: env browser
 	RODRIGUES_PDF=1 $(RUN) mkdocs build --strict
 

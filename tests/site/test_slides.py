@@ -206,11 +206,13 @@ def test_a_deck_reads_on_a_390_px_phone(
         )
         assert sizes
         assert min(sizes) >= 16, sizes
-        # Every equation fits the slide's width, or scrolls sideways inside it.
+        # Every equation fits the slide's width; only one that would be shrunk below half
+        # its size scrolls sideways inside it instead.
         overflow = page.evaluate(
             """() => [...document.querySelectorAll('.reveal .katex-display')]
                 .filter((d) => d.scrollWidth > d.clientWidth + 1
-                    && getComputedStyle(d).overflowX !== 'auto')
+                    && !(getComputedStyle(d).overflowX === 'auto'
+                         && parseFloat(d.style.fontSize) <= 0.5))
                 .map((d) => d.closest('.slide-equation').textContent.slice(0, 40))"""
         )
         assert overflow == []

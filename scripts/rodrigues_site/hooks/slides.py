@@ -481,19 +481,29 @@ const narrow = !print && window.matchMedia("(max-width: 600px) and (orientation:
 document.documentElement.classList.toggle("deck-narrow", narrow);
 // An equation wider than its slide, or so wide that its centred formula runs into its
 // number at the right, is shrunk to fit, to half its size at most (beyond, a phone scrolls it
-// sideways). Widths are compared as shown, so reveal.js's scaling cancels out.
+// sideways). Overflow is measured in the slide's own pixels, the formula beside its number as
+// shown (reveal.js's scaling cancels out); measured again after each step, as a formula's
+// struts and spacing do not shrink in proportion.
+function shrink(display) {{
+  const box = display.getBoundingClientRect().width;
+  const parts = [...display.querySelectorAll(".katex-html > .katex-base")].map((e) =>
+    e.getBoundingClientRect()
+  );
+  if (box === 0 || parts.length === 0) return 1;
+  const formula = Math.max(...parts.map((r) => r.right)) - Math.min(...parts.map((r) => r.left));
+  const tag = display.querySelector(".katex-html > .katex-tag");
+  const number = tag ? tag.getBoundingClientRect().width : 0;
+  return Math.min(display.clientWidth / display.scrollWidth, box / (formula + 2.6 * number));
+}}
 function fitEquations() {{
   for (const display of document.querySelectorAll(".reveal .katex-display")) {{
-    const box = display.getBoundingClientRect().width;
-    const parts = [...display.querySelectorAll(".katex-html > .katex-base")].map((e) =>
-      e.getBoundingClientRect()
-    );
-    if (box === 0 || parts.length === 0 || display.style.fontSize) continue;
-    const formula = Math.max(...parts.map((r) => r.right)) - Math.min(...parts.map((r) => r.left));
-    const tag = display.querySelector(".katex-html > .katex-tag");
-    const number = tag ? tag.getBoundingClientRect().width : 0;
-    const ratio = box / (formula + 2.6 * number);
-    if (ratio < 1) display.style.fontSize = `${{Math.max(ratio, 0.5)}}em`;
+    let size = parseFloat(display.style.fontSize) || 1;
+    for (let step = 0; step < 4 && size > 0.5; step++) {{
+      const ratio = shrink(display);
+      if (ratio >= 0.995) break;
+      size = Math.max(size * ratio * 0.99, 0.5);
+      display.style.fontSize = `${{size}}em`;
+    }}
   }}
 }}
 Reveal.initialize({{
@@ -502,12 +512,15 @@ Reveal.initialize({{
   height: narrow ? 800 : 720,
   margin: print ? 0 : 0.04,
   view: narrow ? "scroll" : null,
+  center: !narrow,
   scrollLayout: "compact",
   pdfMaxPagesPerSlide: 1,
   pdfSeparateFragments: false,
   plugins: [RevealNotes],
 }}).then(fitEquations);
 Reveal.on("slidechanged", fitEquations);
+Reveal.on("resize", fitEquations);
+document.fonts.ready.then(fitEquations);
 // print_pdf waits for this mark: the pages are laid out and their equations fitted.
 Reveal.on("pdf-ready", () => {{
   fitEquations();
