@@ -140,6 +140,12 @@ def test_each_chapter_taught_links_its_lectures_decks(site: Any) -> None:
         assert len(lines) == 1, page
         links = [site.resolve(page, a.attrs["href"])[0] for a in lines[0].find_all("a")]
         assert links == decks, page
+        # Under the title, after the chapter's other lines (its notebook, its PDFs).
+        h1 = article.find_all("h1")[0]
+        siblings = [c for c in h1.parent.children if not isinstance(c, str)]
+        between = siblings[siblings.index(h1) + 1 : siblings.index(lines[0])]
+        kinds = [e.classes() for e in between]
+        assert all({"chapter-notebook", "chapter-pdf"} & set(k) for k in kinds), (page, kinds)
     # A page no lecture teaches has no such line.
     assert site.page("cite.html").article.find_all("p", "chapter-slides") == []
 

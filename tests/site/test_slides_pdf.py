@@ -4,9 +4,9 @@ Every deck of the plan is printed by ``rodrigues_site.print_pdf`` (reveal.js's p
 in Chromium): its pages are 16:9, there is one page per slide of the deck, and the text of
 the PDF carries every equation number the deck's slides show, in slide order.
 
-Slow (every deck is printed: about a minute and a half for the twelve on a two-core machine).
-A site built by ``make pdf`` already holds the PDFs beside the decks; with
-``RODRIGUES_SITE_DIR`` pointing at it, those are read instead of printed anew, in seconds.
+Slow: every deck is printed, each in a Chromium tab of its own. A site built by ``make pdf``
+already holds the PDFs beside the decks; with ``RODRIGUES_SITE_DIR`` pointing at it, those are
+read instead of printed anew.
 """
 
 from __future__ import annotations
