@@ -55,7 +55,7 @@ def test_every_lecture_has_a_deck_linked_from_the_teaching_page(site: Any) -> No
     links = {
         site.resolve("teaching.html", a.attrs["href"])[0]
         for a in site.page("teaching.html").article.find_all("a")
-        if "slides/" in a.attrs.get("href", "")
+        if "slides/" in a.attrs.get("href", "") and a.attrs["href"].endswith(".html")
     }
     assert links == set(DECKS)
 
@@ -138,7 +138,9 @@ def test_each_chapter_taught_links_its_lectures_decks(site: Any) -> None:
         article = site.page(page).article
         lines = article.find_all("p", "chapter-slides")
         assert len(lines) == 1, page
-        links = [site.resolve(page, a.attrs["href"])[0] for a in lines[0].find_all("a")]
+        links = [
+            site.resolve(page, a.attrs["href"])[0] for a in lines[0].find_all("a", "deck-link")
+        ]
         assert links == decks, page
         # Under the title, after the chapter's other lines (its notebook, its PDFs).
         h1 = article.find_all("h1")[0]

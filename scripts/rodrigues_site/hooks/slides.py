@@ -460,6 +460,7 @@ TEMPLATE = """<!DOCTYPE html>
 .deck-narrow .reveal {{ font-size: 30px; }}
 .deck-narrow .reveal .katex-display .katex-tag {{ display: none; }}
 .deck-narrow .reveal .slide-eqref {{ font-size: 0.6em; }}
+.deck-narrow .reveal .deck-pdf {{ font-size: 0.8em; }}
 .deck-narrow .reveal h2 {{ font-size: 1.2em; }}
 .deck-narrow .reveal .slide-equation {{ font-size: 0.9em; }}
 .deck-narrow .reveal .katex-display {{ overflow-x: auto; overflow-y: hidden; padding: 0.1em 0; }}
