@@ -1,21 +1,78 @@
-r"""How the library's functions run, apart from what they compute (private).
+r"""How the library's batched functions run, apart from what they compute (private).
 
 The public functions read as the mathematics of their chapters; what they share as programs
-lives here: the floating-point error state they run under.
+lives here:
+
+- [`batched`][]: the one block loop of `exp` and `log`. A batch is cut into blocks of a
+  fixed number of rows, the last block ending at the batch's end and overlapping the one
+  before rather than being shorter, so every block fills the same scratch and a row gets the
+  same operations, hence the same bits, in any block and alone. ``float32`` blocks are
+  widened to ``float64`` one at a time (the result is rounded once, on the way into the
+  output).
+- The scopes a kernel runs in: numpy's floating-point error state (the library is written
+  for numpy's defaults, whatever the caller's ``errstate``) and, optionally, numpy's buffer
+  size.
+- Scratch: a kernel names its buffers in a small class (attributes, not positions); a
+  scratch of a small batch is kept for the next call of the same size on the thread, taken
+  out of its slot for the length of a call, so that a call re-entering meanwhile (a signal
+  handler, a trace hook, a ``__del__``) builds its own.
+- Messages: a kernel raises [`RowError`][] with the row of its block and the message;
+  the loop turns that row into `` at index (i, j)`` of the argument as given, so the input
+  never travels down into kernels to word an error.
 """
 
 from __future__ import annotations
 
 import functools
+import threading
 from collections.abc import Callable
-from typing import ParamSpec, TypeVar
+from contextlib import AbstractContextManager, nullcontext
+from typing import Any, ParamSpec, Protocol, TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["numpy_defaults"]
+from rodrigues._validation import at_index
+
+__all__ = ["RowError", "Scratch", "batched", "defaults_scope", "numpy_defaults"]
 
 _P = ParamSpec("_P")
 _T = TypeVar("_T")
+
+# numpy's default floating-point error handling, which the library is written for.
+_DEFAULTS = {"over": "warn", "divide": "warn", "invalid": "warn", "under": "ignore"}
+
+
+def _error_state_probe() -> Callable[[], bool]:
+    """A cheap test that the caller's error state is the one numpy starts with.
+
+    numpy 2 keeps its error state in a context variable whose value at start-up is one
+    object: while the caller has not changed it, that object is still there, and a call can
+    skip entering (and leaving) a scope of its own, which costs as much as a tenth of a small
+    batch's arithmetic. Where that variable is not found, or the state at import is not the
+    default, the probe says no and every call takes the scope.
+    """
+    try:
+        from numpy._core import _ufunc_config  # noqa: PLC0415
+
+        state = getattr(_ufunc_config, "_extobj_contextvar")  # noqa: B009
+    except (ImportError, AttributeError):  # pragma: no cover - other numpy versions
+        return lambda: False
+    at_import = state.get()
+    if {k: v for k, v in np.geterr().items() if k in _DEFAULTS} != _DEFAULTS:
+        return lambda: False
+    return lambda: state.get() is at_import
+
+
+caller_has_defaults = _error_state_probe()
+
+
+def defaults_scope() -> AbstractContextManager[object]:
+    """numpy's default error handling for the length of a ``with``: nothing if the caller
+    already has it (see `_error_state_probe`), else an ``errstate``."""
+    if caller_has_defaults():
+        return nullcontext()
+    return np.errstate(**_DEFAULTS)  # type: ignore[arg-type]
 
 
 def numpy_defaults(function: Callable[_P, _T]) -> Callable[_P, _T]:
@@ -29,7 +86,118 @@ def numpy_defaults(function: Callable[_P, _T]) -> Callable[_P, _T]:
 
     @functools.wraps(function)
     def under_defaults(*args: _P.args, **kwargs: _P.kwargs) -> _T:
-        with np.errstate(over="warn", divide="warn", invalid="warn", under="ignore"):
+        with defaults_scope():
             return function(*args, **kwargs)
 
     return under_defaults
+
+
+class RowError(Exception):
+    """Raised by a kernel for a bad row of its block; [`batched`][] turns it into a
+    ``ValueError`` whose message locates the row in the argument as given.
+
+    ``message`` holds ``{where}`` where the location goes; ``within`` is the index inside the
+    row (a component), if the location should name one.
+    """
+
+    def __init__(self, row: int, message: str, within: tuple[int, ...] = ()) -> None:
+        super().__init__(message)
+        self.row, self.message, self.within = row, message, within
+
+
+class Scratch(Protocol):
+    """A kernel's buffers for blocks of ``m`` rows, as named attributes."""
+
+    m: int
+
+    def fits(self, m: int) -> bool:
+        """Whether this scratch serves blocks of m rows (as the kernel runs now)."""
+
+
+_S = TypeVar("_S", bound=Scratch)
+_kept = threading.local()
+
+
+def _scratch(kind: type[_S], m: int, keep: int) -> _S:
+    """A scratch of ``kind`` for blocks of m rows: the one kept for that size on this thread,
+    taken out of its slot, or a new one."""
+    if m <= keep:
+        # One dict.pop: no signal handler or hook can run between the look and the taking,
+        # so a call that re-enters while this one runs finds the slot empty.
+        kept = _kept.__dict__.pop(kind.__qualname__, None)
+        if kept is not None and kept.fits(m):
+            scratch: _S = kept
+            return scratch
+    return kind(m)  # type: ignore[call-arg]
+
+
+def _give_back(scratch: Scratch, keep: int) -> None:
+    """Keep a small scratch for the next call on this thread, once its call is done."""
+    if scratch.m <= keep:
+        setattr(_kept, type(scratch).__qualname__, scratch)
+
+
+_Kernel = Callable[[NDArray[np.float64], _S, NDArray[Any]], None]
+
+
+def batched(
+    kernel: _Kernel[_S],
+    x: NDArray[np.floating[Any]],
+    *,
+    name: str,
+    trailing: int,
+    width: int,
+    scratch: type[_S],
+    block: int,
+    keep: int = 0,
+    stage_above: int | None = None,
+    bufsize: int | None = None,
+    quiet: bool = False,
+) -> NDArray[np.floating[Any]]:
+    r"""Apply ``kernel`` to the rows of ``x`` (validated, shape ``(..., *trailing_shape)``,
+    ``trailing`` trailing axes), block by block; the result has ``width`` numbers a row.
+
+    ``kernel(rows, s, dest)`` gets an (m, ...) ``float64`` block, its scratch ``s`` and the
+    (width, m) destination of its results: a transposed view of the output, or, for a batch
+    of more than ``stage_above`` rows, contiguous rows copied over after the kernel (strided
+    writes in each of a kernel's last ufuncs cost more than one copy in large blocks). It
+    raises [`RowError`][] for a bad row, turned here into a ``ValueError`` that locates it in
+    the argument. Blocks have ``min(n, block)`` rows; a scratch of at most ``keep`` rows is
+    kept for the next call of that size. With ``bufsize``, numpy's buffer size is set to it
+    for blocks of at least that many rows (ufuncs that widen their operands buffer them, up to
+    the buffer size in elements each: smaller buffers keep those copies small beside a large
+    block's scratch). The kernels run under numpy's default error handling, or with every
+    floating-point error ignored if ``quiet``.
+    """
+    lead = x.shape[: x.ndim - trailing]
+    flat = x.reshape(-1, *x.shape[x.ndim - trailing :])
+    n = flat.shape[0]
+    out = np.empty((n, width), dtype=x.dtype)
+    m = max(1, min(n, block))
+    s = _scratch(scratch, m, keep)
+    staged = None if stage_above is None or n <= stage_above else np.empty((width, m))
+    with np.errstate(all="ignore") if quiet else defaults_scope():
+        # (Set inside the error-state scope, which since numpy 2 also scopes the buffer size.)
+        previous = np.setbufsize(bufsize) if bufsize is not None and m >= bufsize else None
+        try:
+            for first in range(0, n, m):
+                # The last block ends at n, overlapping the one before rather than being
+                # shorter: every block fills the scratch.
+                start = min(first, n - m)
+                part = flat[start : start + m]
+                # A no-op for float64 (no copy); float32 blocks are widened one at a time.
+                rows = part.astype(np.float64, copy=False)
+                dest = out[start : start + m].T
+                try:
+                    kernel(rows, s, dest if staged is None else staged)
+                except RowError as error:
+                    index = (*np.unravel_index(start + error.row, lead), *error.within)
+                    where = at_index(index) if lead or error.within else ""
+                    raise ValueError(error.message.format(where=where)) from None
+                if staged is not None:
+                    np.copyto(dest, staged)
+        finally:
+            if previous is not None:
+                np.setbufsize(previous)
+    _give_back(s, keep)
+    return out.reshape((*lead, width))

@@ -471,9 +471,13 @@ def check_output_size(size: int, what: str, remedy: str) -> None:
         raise ValueError(msg)
 
 
-def norm_overflow_message(name: str, index: Sequence[SupportsIndex]) -> str:
-    """The message for a rotation vector whose norm is above the largest ``float64``."""
+def norm_overflow_message(
+    name: str, index: Sequence[SupportsIndex] = (), *, where: str | None = None
+) -> str:
+    """The message for a rotation vector whose norm is above the largest ``float64``, at
+    ``index`` (or at the location text ``where``)."""
+    where = at_index(index) if where is None else where
     return (
-        f"{name}'s norm overflows float64{at_index(index)} (|{name}| > 1.8e308, the largest "
+        f"{name}'s norm overflows float64{where} (|{name}| > 1.8e308, the largest "
         "float64): its rotation angle is not representable"
     )

@@ -33,13 +33,12 @@ rounding error; integer input is promoted to ``float64``. Everything else is ref
 from __future__ import annotations
 
 import math
-import threading
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from rodrigues._engine import numpy_defaults
+from rodrigues._engine import RowError, batched, numpy_defaults
 from rodrigues._numeric import norm_scaled, power_of_two_scale
 from rodrigues._validation import (
     as_real_array,
@@ -139,70 +138,62 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     return _exp_batch(w)
 
 
-@numpy_defaults
 def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
-    """`exp()` of validated vectors, in blocks through `_exp_kernel()`."""
-    shape = w.shape[:-1]
-    flat = w.reshape(-1, 3)
-    n = flat.shape[0]
-    out = np.empty((n, 3, 3), dtype=w.dtype)
-    rows = out.reshape(n, 9)
-    views = _exp_scratch(min(n, _BLOCK), keep=True)
-    direct = n <= _KEEP
-    for start in range(0, n, _BLOCK):
-        stop = start + _BLOCK
-        # A no-op for float64 (no copy); float32 blocks are widened one at a time.
-        block = flat[start:stop].astype(np.float64, copy=False)
-        if stop > n:
-            views = _exp_scratch(n - start, views[-1])
-        # Row 3i + j of res holds the entries R_ij of the block (for float32 output, the one
-        # rounding of each entry is on the way into out). Small batches are written straight
-        # into a transposed view of out; large blocks into contiguous scratch rows, copied
-        # over in one pass (strided writes in each of the last ufuncs cost more).
-        dest = rows[start:stop].T
-        res = dest if direct else views[26]
-        _exp_kernel(block, views, w, start, res)
-        if not direct:
-            np.copyto(dest, res)
-    if n <= _KEEP:
-        _kept.exp = (n, views)
-    return out.reshape((*shape, 3, 3))
+    """`exp()` of validated vectors, in blocks through `_exp_kernel()` (see `_engine`)."""
+    rows = batched(
+        _exp_kernel,
+        w,
+        name="omega",
+        trailing=1,
+        width=9,
+        scratch=_ExpScratch,
+        block=_BLOCK,
+        keep=_KEEP,
+        stage_above=_KEEP,
+    )
+    return rows.reshape((*w.shape[:-1], 3, 3))
 
 
 # Vectors per block: the scratch rows and the block's output stay in the L2 cache, and the
 # kernel's few dozen ufunc calls per block cost little against its arithmetic.
 _BLOCK = 4096
-# Scratch of up to this many vectors is kept (per thread) for the next call of the same
-# size: for small batches, taking the kernel's views of a fresh buffer would cost about as
-# much as a third of its arithmetic. A call takes it out of its slot and puts it back when
-# done, so that a call re-entering meanwhile (a signal handler, a trace hook) builds its own.
+# Scratch of up to this many vectors is kept (per thread, out of its slot while in use) for
+# the next call of the same size, and batches up to this size are written straight into the
+# output: for small batches, building the scratch's views would cost about as much as a third
+# of the kernel's arithmetic.
 _KEEP = 256
-_kept = threading.local()
 
 
-def _exp_scratch(
-    m: int, within: NDArray[np.float64] | None = None, *, keep: bool = False
-) -> tuple[NDArray[np.float64], ...]:
-    """The scratch of `_exp_kernel()` for m vectors: (32, m) rows and the views it uses
-    (the first m columns of the scratch ``within`` of a larger block, if given); the last
-    view is the whole scratch. With ``keep``, the kept scratch of that size if there is one,
-    taken out of its slot (the caller puts it back when it is done)."""
-    if keep:
-        # One dict.pop: no signal handler or hook can run between the look and the taking.
-        kept = _kept.__dict__.pop("exp", None)
-        if kept is not None and kept[0] == m:
-            views: tuple[NDArray[np.float64], ...] = kept[1]
-            return views
-    buf = np.empty((32, m)) if within is None else within[:, :m]
-    sq, phi, t, u, c = buf[0:3], buf[3], buf[4], buf[6:10], buf[10:14]
-    s, x, y, res = buf[14:17], buf[17:20], buf[20:23], buf[23:32]
-    return (
-        *(sq, sq[0], sq[1], sq[2], phi, t),
-        *(u, u[0:3], u[3], u[0], c, c[0:3], c[1:4]),
-        *(s, s[0], s[1], s[2], s[2:0:-1], x, x[0], x[1:3], x[1], x[2::-2], y, y[0:2], y[2]),
-        *(res, res[0::4], res[1:6:4], res[3:8:4], res[2], res[6]),
-        buf,
+class _ExpScratch:
+    r"""The buffers of `_exp_kernel()` for blocks of m vectors, one (m,) row a quantity.
+
+    Cyclic index pairs $(j, k)$ are slices: $\mathbf u$ has a fourth row $u_3 = u_0$ and
+    $\mathbf g = \mathbf u / 2$ has $g_3 = g_0$, read as ``g_next`` $= (g_1, g_2, g_3)$.
+    """
+
+    __slots__ = (
+        *("abs_w", "d", "e", "g", "g4", "g_next", "m", "phi", "s", "s_0", "s_1", "s_2", "s_21"),
+        *("sq", "tan_h", "u", "u_0", "u3", "u4"),
+        *("x", "x_0", "x_1", "x_12", "x_20", "y", "y_01", "y_2"),
     )
+
+    def __init__(self, m: int) -> None:
+        self.m = m
+        buf = np.empty((23, m))
+        # |omega_i|, then omega_i^2, then e_i (each once the one before is read).
+        self.abs_w = self.sq = self.e = buf[0:3]
+        self.phi, self.tan_h = buf[3], buf[4]
+        self.u, self.u_0, self.u3, self.u4 = buf[5:8], buf[5], buf[8], buf[5:9]
+        self.g, self.g4, self.g_next = buf[9:12], buf[9:13], buf[10:13]
+        self.s, self.s_0, self.s_1, self.s_2 = buf[13:16], buf[13], buf[14], buf[15]
+        self.s_21, self.d = buf[15:13:-1], buf[13:16]
+        self.x, self.x_0, self.x_12 = buf[16:19], buf[16], buf[17:19]
+        self.x_1, self.x_20 = buf[17], buf[18:15:-2]
+        self.y, self.y_01, self.y_2 = buf[19:22], buf[19:21], buf[21]
+
+    def fits(self, m: int) -> bool:
+        return self.m == m
+        # (row 22 is spare)
 
 
 # Constants as 0-d arrays: a ufunc takes them about as fast as an array operand, where a
@@ -218,89 +209,81 @@ _LARGEST = np.maximum.reduce
 
 
 def _exp_kernel(
-    block: NDArray[np.float64],
-    views: tuple[NDArray[np.float64], ...],
-    w: NDArray[np.floating[Any]],
-    start: int,
-    res: NDArray[np.floating[Any]],
+    block: NDArray[np.float64], s: _ExpScratch, res: NDArray[np.floating[Any]]
 ) -> None:
     r"""Rodrigues' formula for an (m, 3) block of float64 vectors, into the (9, m) ``res``,
-    row $3i + j$ the entries $R_{ij}$.
+    row $3i + j$ the entries $R_{ij}$: \eqref{eq:rodrigues} with the coefficients of
+    \eqref{eq:stable-coefficients}, from the Gibbs vector.
 
-    ``views`` is the scratch of `_exp_scratch()`; ``w`` (the whole validated input) and
-    ``start`` (the block's first row) only serve the rare blocks of `_exp_suspect()`. Every
-    vector takes the same operations whatever its angle and whatever the size of its batch,
-    so a vector gets the same bits alone and in any batch.
-
-    With $h = \phi/2$ and $k = \tan(h)/h$, $\mathbf u = k\,\boldsymbol\omega = 2\mathbf g$
-    is twice the Gibbs vector. Below $h = 2^{-27}$ numpy's $\tan h$ is $h$ itself (the
-    relative correction $h^2/3$ is under $2^{-55}$), so $k = 1$ exactly and $\mathbf u =
-    \boldsymbol\omega$: no division by a tiny angle and no square of it enters the linear
-    term, down to the smallest subnormal. $h$ is raised to the smallest subnormal where it is
-    0 (a zero vector, or squares that underflow), where $\tan h / h$ is then 1 as well.
+    Every vector takes the same operations whatever its angle and whatever the size of its
+    batch, so a vector gets the same bits alone and in any batch; `_exp_one()` is the same
+    operations on Python floats.
     """
-    sq, phi, t, u, u03, u3, u0, c, c03, c14 = views[0], *views[4:13]
-    (s, s0, s1, s2, s21, x, x0, x12, x1, x20, y, y01, y2) = views[13:26]
-    diag, r15, r37, r2, r6 = res[0::4], res[1:6:4], res[3:8:4], res[2], res[6]
     wt = block.T
-    np.absolute(wt, out=sq)  # the squares overwrite it
-    if _LARGEST(sq, None) <= _HUGE:
-        _norm_squared(wt, views)
+    # phi = |omega|, the rotation angle (exactly scaled where the squares would overflow).
+    np.absolute(wt, out=s.abs_w)
+    if _LARGEST(s.abs_w, None) <= _HUGE:
+        _angle(wt, s)
     else:
-        _exp_suspect(wt, views, w, start)
-    h = phi
-    np.multiply(phi, _HALF, out=h)
+        _angle_of_huge(wt, s)
+    # h = phi/2, raised to the smallest subnormal where it is 0 (tan h / h is 1 there too).
+    h = s.phi
+    np.multiply(s.phi, _HALF, out=h)
     np.fmax(h, _SMALLEST, out=h)
-    np.tan(h, out=t)
-    np.divide(t, h, out=t)
-    # u = 2c = k omega, with u_3 = u_0 so that cyclic index pairs are slices.
-    np.multiply(t, wt, out=u03)
-    np.copyto(u3, u0)
-    np.multiply(u, _HALF, out=c)
-    # s_i = 2 c_i^2, X_i = s_j + s_k = 2(c_j^2 + c_k^2), Y_i = 2 + s_i = 2(1 + c_i^2).
-    np.multiply(c03, u03, out=s)
-    np.add(s1, s2, out=x0)
-    np.add(s0, s21, out=x12)
-    np.add(s, _TWO, out=y)
-    # e = 2/(X_i + Y_i) = 1/(1 + c.c) = cos^2(phi/2), formed for each i from the same X_i and
-    # Y_i as the diagonal below: that consistency halves the diagonal's worst error.
-    e = sq
-    np.add(x, y, out=e)
-    np.divide(_TWO, e, out=e)
-    # Diagonal: R_ii = 1 - e X_i = e Y_i - 1. Subtracting the smaller of e X_i, e Y_i from 1
-    # halves the rounding error of either plain form (1 - e X near pi, e Y - 1 near 0), and
-    # Y_i - X_i carries the sign.
-    d = s
-    np.subtract(y, x, out=d)
-    np.minimum(x, y, out=y)
-    np.multiply(y, e, out=y)
-    np.subtract(_ONE, y, out=y)
-    np.copysign(y, d, out=diag)
-    # Off the diagonal: l = e u = 2e c and p_ij = l_i c_j = 2e c_i c_j, R_ij = p_ij -/+ l_k,
-    # with (l_2, l_0) the rows x[2], x[0] and (p_01, p_12), p_20 the rows of y.
-    lin, l20, lin1 = x, x20, x1
-    np.multiply(u03, e, out=lin)
-    np.multiply(lin, c14, out=y)
-    np.subtract(y01, l20, out=r15)
-    np.add(y01, l20, out=r37)
-    np.add(y2, lin1, out=r2)
-    np.subtract(y2, lin1, out=r6)
+    # u = (tan h / h) omega = 2 g, twice the Gibbs vector g = tan(phi/2) n
+    # (eq:stable-coefficients). Below h = 2^-27 numpy's tan h is h itself (the relative
+    # correction h^2/3 is under 2^-55): u = omega exactly, no division by a tiny angle.
+    np.tan(h, out=s.tan_h)
+    np.divide(s.tan_h, h, out=s.tan_h)
+    np.multiply(s.tan_h, wt, out=s.u)
+    np.copyto(s.u3, s.u_0)
+    # g = u/2, the Gibbs vector itself (and g_3 = g_0).
+    np.multiply(s.u4, _HALF, out=s.g4)
+    # s_i = 2 g_i^2; X_i = s_j + s_k = 2(g_j^2 + g_k^2), Y_i = 2 + s_i = 2(1 + g_i^2).
+    np.multiply(s.g, s.u, out=s.s)
+    np.add(s.s_1, s.s_2, out=s.x_0)
+    np.add(s.s_0, s.s_21, out=s.x_12)
+    np.add(s.s, _TWO, out=s.y)
+    # e_i = 2/(X_i + Y_i) = 1/(1 + g.g) = cos^2(phi/2), formed for each i from the same X_i
+    # and Y_i as the diagonal below: that consistency halves the diagonal's worst error.
+    np.add(s.x, s.y, out=s.e)
+    np.divide(_TWO, s.e, out=s.e)
+    # Diagonal (eq:rodrigues-entries): R_ii = 1 - e X_i = e Y_i - 1. Subtracting the smaller
+    # of e X_i, e Y_i from 1 halves the rounding error of either plain form (1 - e X near pi,
+    # e Y - 1 near 0), and Y_i - X_i carries the sign.
+    np.subtract(s.y, s.x, out=s.d)
+    np.minimum(s.x, s.y, out=s.y)
+    np.multiply(s.y, s.e, out=s.y)
+    np.subtract(_ONE, s.y, out=s.y)
+    np.copysign(s.y, s.d, out=res[0::4])
+    # Off the diagonal (eq:rodrigues-entries): l_i = e_i u_i = 2 e g_i, the products
+    # p_ij = l_i g_j = 2e g_i g_j, and R_ij = p_ij -/+ l_k (over x and y, no longer needed).
+    lin, p = s.x, s.y
+    np.multiply(s.u, s.e, out=lin)
+    np.multiply(lin, s.g_next, out=p)
+    np.subtract(s.y_01, s.x_20, out=res[1:6:4])  # R_01 = p_01 - l_2, R_12 = p_12 - l_0
+    np.add(s.y_01, s.x_20, out=res[3:8:4])  # R_10, R_21
+    np.add(s.y_2, s.x_1, out=res[2])  # R_02 = p_20 + l_1
+    np.subtract(s.y_2, s.x_1, out=res[6])  # R_20
 
 
 def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
     """`_exp_kernel()` for one vector of components at most 2^511 in size, in Python floats:
     the same operations in the same order (numpy's own tangent, IEEE arithmetic and square
-    root), so the same bits, without the cost of some forty ufunc calls on one element.
-    Python floats neither warn nor raise on underflow, whatever numpy's error state."""
+    root), so the same bits, without the cost of some forty ufunc calls on one element
+    (tests/library/test_bitwise.py holds the two to the same bits). Python floats neither
+    warn nor raise on underflow, whatever numpy's error state."""
     phi = math.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
     h = max(phi * 0.5, _TINIEST)
-    k = float(np.tan(h)) / h
+    k = float(_tan(h)) / h
+    # u = 2g, g = c the Gibbs vector (eq:stable-coefficients)
     u0, u1, u2 = k * w0, k * w1, k * w2
     c0, c1, c2 = u0 * 0.5, u1 * 0.5, u2 * 0.5
     s0, s1, s2 = c0 * u0, c1 * u1, c2 * u2
     x0, x1, x2 = s1 + s2, s0 + s2, s0 + s1
     y0, y1, y2 = s0 + 2.0, s1 + 2.0, s2 + 2.0
     e0, e1, e2 = 2.0 / (x0 + y0), 2.0 / (x1 + y1), 2.0 / (x2 + y2)
+    # eq:rodrigues-entries, the diagonal and the rest
     r00 = math.copysign(1.0 - min(x0, y0) * e0, y0 - x0)
     r11 = math.copysign(1.0 - min(x1, y1) * e1, y1 - x1)
     r22 = math.copysign(1.0 - min(x2, y2) * e2, y2 - x2)
@@ -312,41 +295,47 @@ def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
 _TINIEST = float(np.finfo(np.float64).smallest_subnormal)
 
 
-def _norm_squared(wt: NDArray[np.float64], views: tuple[NDArray[np.float64], ...]) -> None:
-    """phi = sqrt((x^2 + y^2) + z^2) for a (3, m) block, into the scratch's row phi."""
-    sq, sq0, sq1, sq2, phi = views[:5]
+def _tan(h: float) -> float:
+    """numpy's tangent of a Python float (the one the ufunc computes), which underflows
+    quietly for a subnormal h whatever the caller's error state."""
+    if h < _TINY:
+        # numpy's tan h is h itself there (see _exp_kernel), exactly.
+        return h
+    return float(np.tan(h))
+
+
+def _angle(wt: NDArray[np.float64], s: _ExpScratch) -> None:
+    """phi = sqrt((w_0^2 + w_1^2) + w_2^2) for a (3, m) block, into the scratch's row phi."""
+    sq = s.sq
     np.multiply(wt, wt, out=sq)
-    np.add(sq0, sq1, out=phi)
-    np.add(phi, sq2, out=phi)
-    np.sqrt(phi, out=phi)
+    np.add(sq[0], sq[1], out=s.phi)
+    np.add(s.phi, sq[2], out=s.phi)
+    np.sqrt(s.phi, out=s.phi)
 
 
-def _exp_suspect(
-    wt: NDArray[np.float64],
-    views: tuple[NDArray[np.float64], ...],
-    w: NDArray[np.floating[Any]],
-    start: int,
-) -> None:
+def _angle_of_huge(wt: NDArray[np.float64], s: _ExpScratch) -> None:
     """The norms of a block with a component above 2^511 in size (or not finite): refuse
     non-finite input, and give the rows whose squares overflowed their exactly scaled norm.
 
     Which rows are redone depends on each row alone (its own squares overflowed), so a
     vector gets the same bits in any batch and alone.
     """
-    if not np.isfinite(wt).all():
-        # Only on the way to the error: the whole input is read again for the message.
-        as_real_array(w, "omega")  # raises for a NaN or an infinity, naming where
-    phi = views[4]
+    bad = ~np.isfinite(wt)
+    if bad.any():
+        # The first bad row of the first block that has one is the first of the batch.
+        row = int(np.flatnonzero(bad.any(axis=0))[0])
+        j = int(np.flatnonzero(bad[:, row])[0])
+        raise RowError(row, f"omega must be finite; got {wt[j, row]}{{where}}", (j,))
     with np.errstate(over="ignore"):
-        _norm_squared(wt, views)
-    rows = np.flatnonzero(~(phi < np.inf))
+        _angle(wt, s)
+    rows = np.flatnonzero(~(s.phi < np.inf))
     if not rows.size:
         return
     norm, _ = norm_scaled(np.ascontiguousarray(wt[:, rows].T))
     if not np.isfinite(norm).all():
-        i = start + int(rows[np.flatnonzero(~np.isfinite(norm))[0]])
-        raise ValueError(norm_overflow_message("omega", np.unravel_index(i, w.shape[:-1])))
-    phi[rows] = norm
+        row = int(rows[np.flatnonzero(~np.isfinite(norm))[0]])
+        raise RowError(row, norm_overflow_message("omega", where="{where}"))
+    s.phi[rows] = norm
 
 
 @numpy_defaults

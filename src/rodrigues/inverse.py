@@ -18,16 +18,16 @@ promoted to ``float64``. Everything else is refused (see `rodrigues._validation`
 
 from __future__ import annotations
 
+import functools
 import math
 import threading
-from fractions import Fraction
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from rodrigues import _double_double as dd
-from rodrigues._engine import numpy_defaults
+from rodrigues import _half_turn as half_turn
+from rodrigues._engine import RowError, batched, numpy_defaults
 from rodrigues._numeric import power_of_two_scale
 from rodrigues._validation import as_real_array, as_tolerance, at_index
 
@@ -223,41 +223,33 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         except (TypeError, ValueError):
             as_real_array(r, "R", trailing=(3, 3))
             raise
-    shape = r.shape[:-2]
-    flat = r.reshape(-1, 3, 3)
-    n = flat.shape[0]
-    out = np.empty((n, 3), dtype=r.dtype)
+    n = r.size // 9
+    # Blocks of a tenth of the batch, within bounds (see _BLOCK).
     block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 10))))
-    s = _log_scratch(block)
-    # Entries near the largest float overflow R^T R - I to inf: refused there, quietly; and
-    # whatever the caller's error state, nothing in the blocks warns or raises (this scope
-    # stands for numpy_defaults, which would cost a second one).
-    with np.errstate(all="ignore"):
-        # Ufuncs that widen float64 operands buffer them, up to numpy's buffer size (8192)
-        # elements each: smaller buffers keep those copies below a third of a large block's
-        # scratch. (Set inside errstate, which since numpy 2 also scopes the buffer size.)
-        bufsize = np.setbufsize(_BUFSIZE) if block >= _BLOCK else None
-        try:
-            for first in range(0, n, block):
-                # The last block ends at n, overlapping the one before rather than being
-                # shorter: every block then fills the scratch, and a row gets the same bits in
-                # any block.
-                start = min(first, n - block)
-                stop = start + block
-                part = flat[start:stop] if block < n else flat
-                # float32 blocks are widened one at a time.
-                rb = cast(
-                    "NDArray[np.float64]",
-                    part if part.dtype == np.float64 else part.astype(float),
-                )
-                worst = _check_rotation_block(rb, s, tol, start, r)
-                # The logarithm itself in extended precision (see _WIDE), rounded once into out.
-                _log_block(rb, s, out[start:stop], worst)
-        finally:
-            if bufsize is not None:
-                np.setbufsize(bufsize)
-    _give_back(s)
-    return out.reshape((*shape, 3))
+    return batched(
+        functools.partial(_log_kernel, tol=tol),
+        r,
+        name="R",
+        trailing=2,
+        width=3,
+        scratch=_Scratch,
+        block=block,
+        keep=_KEEP,
+        bufsize=_BUFSIZE,
+        # Entries near the largest float overflow R^T R - I to inf: refused there, quietly;
+        # and nothing in the blocks warns or raises, whatever the caller's error state.
+        quiet=True,
+    )
+
+
+def _log_kernel(
+    r: NDArray[np.float64], s: _Scratch, out: NDArray[np.floating[Any]], *, tol: float
+) -> None:
+    """The rotation vectors of an (m, 3, 3) block, into the (3, m) ``out``: refuse what is
+    not a rotation within tol, then the logarithm in extended precision (see _WIDE), each
+    component rounded once into out."""
+    worst = _check_rotation_block(r, s, tol)
+    _log_block(r, s, out, worst)
 
 
 def _where(flat_index: int, shape: tuple[int, ...]) -> str:
@@ -334,7 +326,8 @@ class _Scratch:
         "zf",
     )
 
-    def __init__(self, m: int, wide: type[np.floating[Any]]) -> None:
+    def __init__(self, m: int) -> None:
+        wide = _WIDE
         self.m, self.wide = m, np.dtype(wide)
         dense = m <= _DENSE
         self.entries = _ENTRIES_DENSE if dense else _ENTRIES
@@ -387,6 +380,9 @@ class _Scratch:
             kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
         self.one, self.two, self.half, self.small, self.near_pi, self.one64 = kept
 
+    def fits(self, m: int) -> bool:
+        return self.m == m and self.wide == _WIDE
+
 
 def _strided(
     base: NDArray[np.float64], offset: int, shape: tuple[int, ...], strides: tuple[int, ...]
@@ -394,24 +390,6 @@ def _strided(
     """A view of base's memory (as numpy.lib.stride_tricks.as_strided, at a tenth of its cost)."""
     view: NDArray[np.float64] = np.ndarray(shape, base.dtype, base, offset, strides)
     return view
-
-
-def _log_scratch(m: int) -> _Scratch:
-    """The scratch of `log()` for blocks of m matrices: the kept one of that size, taken out
-    of its slot, or a new one (`_give_back()` returns it for the next call)."""
-    # One dict.pop: no signal handler or hook can run between the look and the taking, so a
-    # call that re-enters while this one runs finds the slot empty and builds its own.
-    kept = _kept.__dict__.pop("log", None)
-    if kept is not None and kept.m == m and kept.wide == _WIDE:
-        scratch: _Scratch = kept
-        return scratch
-    return _Scratch(m, _WIDE)
-
-
-def _give_back(scratch: _Scratch) -> None:
-    """Keep a small scratch for the next call on this thread, once its call is done."""
-    if scratch.m <= _KEEP:
-        _kept.log = scratch
 
 
 def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
@@ -442,31 +420,31 @@ def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
     return gram
 
 
-def _check_rotation_block(
-    r: NDArray[np.float64], s: _Scratch, tol: float, start: int, given: NDArray[Any]
-) -> float:
-    """Raise ValueError unless every matrix of the block (its first one ``start`` in the
-    argument ``given`` of `log()`) is finite, orthogonal within tol and has det 1.
+def _check_rotation_block(r: NDArray[np.float64], s: _Scratch, tol: float) -> float:
+    """Raise `RowError` unless every matrix of the block is finite, orthogonal within tol
+    and has det 1.
 
     Fills the scratch ``s`` with the block's entries; returns the largest $|R^T R - I|$
     entry of the block.
     """
-    shape = given.shape[:-2]
     gram = _gram_entries(r, s)
     worst = float(np.maximum.reduce(gram, axis=None))
     if not worst < math.inf:
-        # NaN or inf: refused as such if an entry is not finite.
-        as_real_array(given, "R", trailing=(3, 3))
+        # NaN or inf: refused as such if an entry is not finite (the first one of the block).
+        bad = ~np.isfinite(r)
+        if bad.any():
+            row, i, j = (int(k) for k in np.argwhere(bad)[0])
+            raise RowError(row, f"R must be finite; got {r[row, i, j]}{{where}}", (i, j))
     if not worst <= tol:
         g = gram.reshape(6, -1)
         i = int(np.argmax(g.max(axis=0)))
         msg = (
             f"R must be a rotation matrix (orthogonal, R^T R = I): max |R^T R - I| = "
-            f"{float(g[:, i].max()):.3g} exceeds atol = {tol:.3g}{_where(start + i, shape)}; "
+            f"{float(g[:, i].max()):.3g} exceeds atol = {tol:.3g}{{where}}; "
             "for a matrix that is a rotation only approximately (rounded or measured entries), "
             "call project_to_rotation(R) first, or pass a larger atol"
         )
-        raise ValueError(msg)
+        raise RowError(i, msg)
     # Orthogonal within tol, so det R is +-1 within about 2 tol: its sign separates rotations
     # from reflections. (Over the products, and over gram, no longer needed.)
     q, det = s.q, s.det
@@ -476,11 +454,8 @@ def _check_rotation_block(
     np.add.reduce(q[0], axis=0, out=det)
     if not float(np.minimum.reduce(det)) > 0.5:
         i = int(np.argmin(det))
-        msg = (
-            f"R must be a rotation (det R = +1); got det R = {float(det[i]):.6g}"
-            f"{_where(start + i, shape)}"
-        )
-        raise ValueError(msg)
+        msg = f"R must be a rotation (det R = +1); got det R = {float(det[i]):.6g}{{where}}"
+        raise RowError(i, msg)
     return worst
 
 
@@ -526,13 +501,13 @@ def _log_block(
         else:
             rows = small.nonzero()[0]
             f[rows] = _small_angle_factor(sn.take(rows), s)
-    np.multiply(a, f, out=out.T)
+    np.multiply(a, f, out=out)
     if least_t < _NEAR_PI_TRACE:
         near = t < s.near_pi
         if dense:
             entries = [s.diag, s.x, s.y]
             v = _near_pi(entries, a, t, phi, rows=None, valid=near, r=r, gram_max=gram_max)
-            np.copyto(out.T, v, where=near, casting="same_kind")
+            np.copyto(out, v, where=near, casting="same_kind")
         else:
             rows = near.nonzero()[0]
             a_, t_, phi_ = a.take(rows, axis=1), t.take(rows), phi.take(rows)
@@ -548,7 +523,7 @@ def _log_block(
                 r=r,
                 gram_max=gram_max,
             )
-            out[rows] = v.T
+            out[:, rows] = v
 
 
 def _small_angle_factor(sn: NDArray[np.floating[Any]], s: _Scratch) -> NDArray[np.floating[Any]]:
@@ -608,42 +583,21 @@ def _near_pi(
     np.multiply(a, n, out=products)
     dot = np.add(products[0], products[1])
     np.add(dot, products[2], out=dot)
-    # The sign: n . a >= 0 with a = vee(R - R^T) = 2 sin(phi) n. The non-orthogonality
-    # E = R^T R - I of R moves n . a only by a relative O(|E|) to first order (with
-    # R = Q (I + E/2), the symmetric part of Q adds (1 - cos phi) n . ((E n) x n) = 0, its skew
-    # part sin(phi) (tr E - n^T E n)/2), so the sign of n . a is that of the nearest rotation
-    # Q unless |n . a| is within the second order, at most 64 |E|_2^2 <= 576 max|E|^2 (taking
-    # the float64 rounding of max|E| into account) plus the rounding of n . a itself. Only
-    # there is the skew part of Q evaluated (see _nearest_skew_signs).
-    sphi = np.copysign(phi, dot)
-    np.abs(dot, out=dot)
-    dot /= norm
-    # (fmin: the rows that are not wanted, in a block that runs this on all its rows, may be
-    # NaN.)
-    limit = 576.0 * (gram_max + 4.0 * _EPS) ** 2
-    if np.fmin.reduce(dot) <= limit + _WIDE_EPS * 8.0:
-        np.abs(products, out=products)
-        spread = products.sum(axis=0) / norm
-        doubt = dot <= limit + 8.0 * _WIDE_EPS * spread
-        if valid is not None:
-            doubt &= valid
-        cols = doubt.nonzero()[0]
-        block_rows = cols if rows is None else rows[cols]
-        # An exactly symmetric R (a = 0: an exact half turn) has a symmetric nearest
-        # rotation: its sign is the convention +1, without the exact computation.
-        zero = (a[:, cols] == 0).all(axis=0)
-        sphi[cols[zero]] = phi[cols[zero]]
-        cols, block_rows = cols[~zero], block_rows[~zero]
-        if cols.size:
-            # The same test with max|E| known to double-double accuracy: a matrix orthogonal to
-            # far below a rounding error (a rotation rounded from a quaternion whose scalar
-            # part is 1e-35) is decided here.
-            _, size_e, error_e = _gram_double_double(r[block_rows].reshape(-1, 9).T)
-            keep = dot[cols] <= 576.0 * (size_e + error_e) ** 2 + 8.0 * _WIDE_EPS * spread[cols]
-            cols, block_rows = cols[keep], block_rows[keep]
-        if cols.size:
-            unit = (n[:, cols] / norm[cols]).astype(np.float64)
-            sphi[cols] = phi[cols] * _nearest_skew_signs(r[block_rows], unit)
+    # The sign of n: that of n . a, a = vee(R - R^T) = 2 sin(phi) n, for the rotation
+    # nearest to R (see rodrigues._half_turn).
+    sphi = half_turn.signed_angles(
+        phi,
+        dot,
+        products=products,
+        norm=norm,
+        a=a,
+        n=n,
+        r=r,
+        rows=rows,
+        valid=valid,
+        gram_max=gram_max,
+        exact=_nearest_skew_sign,
+    )
     # omega = phi n / |n| with the sign.
     np.divide(sphi, norm, out=sphi)
     n *= sphi
@@ -651,132 +605,9 @@ def _near_pi(
     return vectors
 
 
-# The entries (0,0), (1,1), (2,2), (0,1), (0,2), (1,2) of R^T R as sums over k of
-# R_ki R_kj: flat indices of R_ki (left) and R_kj (right), k-major; and the full matrix
-# from the six.
-_GRAM_PAIRS = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-_GRAM_LEFT = np.array([3 * k + i for k in range(3) for i, _ in _GRAM_PAIRS])
-_GRAM_RIGHT = np.array([3 * k + j for k in range(3) for _, j in _GRAM_PAIRS])
-_GRAM_FULL = np.array([0, 3, 4, 3, 1, 5, 4, 5, 2])
-
-
-def _nearest_skew_signs(r: NDArray[np.float64], n: NDArray[np.float64]) -> NDArray[np.float64]:
-    """`_nearest_skew_signs_block()` in chunks whose temporaries stay small (fresh pages for
-    large temporaries cost more than the arithmetic); ``n`` holds the axes as (3, m) rows."""
-    sign = np.empty(len(r))
-    for start in range(0, len(r), _SIGN_CHUNK):
-        stop = start + _SIGN_CHUNK
-        sign[start:stop] = _nearest_skew_signs_block(r[start:stop], n[:, start:stop])
-    return sign
-
-
-_SIGN_CHUNK = 2048
-# (R E)_jk for the pairs (j, k) = (2, 1), (1, 2), (0, 2), (2, 0), (1, 0), (0, 1): the sum over m
-# of R_jm E_mk, as flat indices of R (left) and E (right), m-major.
-_SKEW_PAIRS = ((2, 1), (1, 2), (0, 2), (2, 0), (1, 0), (0, 1))
-_RE_LEFT = np.array([3 * j + m for m in range(3) for j, _ in _SKEW_PAIRS])
-_RE_RIGHT = np.array([3 * m + k for m in range(3) for _, k in _SKEW_PAIRS])
-
-
-def _nearest_skew_signs_block(
-    r: NDArray[np.float64], n: NDArray[np.float64]
-) -> NDArray[np.float64]:
-    r"""The signs of $\mathbf n \cdot \operatorname{vee}(Q - Q^T)$, $Q$ the rotation nearest
-    to each R of an (m, 3, 3) stack, for the axes ``n`` as (3, m) rows.
-
-    $Q = R(I - E/2)$ to first order in $E = R^T R - I$, as in `_nearest_skew_sign()`, which
-    decides exactly; here $E$ is formed in double-double arithmetic (each product split
-    exactly by Dekker's method, each sum by TwoSum), so that it is known to about $10^{-32}$
-    where it is itself of the size of a rounding error, $10^{-16}$. The rest, in ``float64``,
-    adds errors of the same order. Each matrix gets its own bound on all of them, from the
-    sizes of its own terms: the sign is taken where the product clears it, and only the rest
-    (a product within about $10^{-31}$ of 0 for a matrix $10^{-16}$ off orthogonal, and exact
-    zeros) is decided by the exact rational computation.
-    """
-    f = r.reshape(-1, 9).T
-    gram, size_e, error_e = _gram_double_double(f)
-    e = gram.take(_GRAM_FULL, axis=0)
-    re = (f.take(_RE_LEFT, axis=0) * e.take(_RE_RIGHT, axis=0)).reshape(3, 6, -1)
-    re = (re[0] + re[1]) + re[2]
-    skew = f.take([7, 2, 3], axis=0) - f.take([5, 6, 1], axis=0)
-    half = 0.5 * (re[0::2] - re[1::2])
-    terms = n * (skew - half)
-    dot = (terms[0] + terms[1]) + terms[2]
-    # The rounding of the skew part, of R E (a few eps of sum_m |R_jm| |E_mk| <= 2.8 max |E|:
-    # a row of R has |row|^2 <= 2.5 for |R^T R - I| <= 1/2), of the differences and of the
-    # dot, plus E's own error carried through R E (2.8 times, halved, three to a unit dot),
-    # plus what subnormal products may lose.
-    spread = np.abs(n) * (np.abs(skew) + np.abs(half) + 3.0 * size_e)
-    bound = 16.0 * _EPS * spread.sum(axis=0) + 8.0 * error_e + 1e-290
-    sign = np.where(dot < 0, -1.0, 1.0)
-    for i in np.flatnonzero(~(np.abs(dot) > bound)):
-        sign[i] = _nearest_skew_sign(r[i], n[:, i])
-    return sign
-
-
-def _gram_double_double(
-    f: NDArray[np.float64],
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """The six distinct entries of $E = R^T R - I$ for the (9, m) rows ``f`` of the entries
-    of m matrices, in double-double arithmetic rounded once: the (6, m) entries, and per
-    matrix their largest size and a bound on their error."""
-    # Each entry split once into halves of 26 bits, hi + lo.
-    hi, lo = dd.split(f)
-    a, b = f.take(_GRAM_LEFT, axis=0), f.take(_GRAM_RIGHT, axis=0)
-    ah, bh = hi.take(_GRAM_LEFT, axis=0), hi.take(_GRAM_RIGHT, axis=0)
-    al, bl = lo.take(_GRAM_LEFT, axis=0), lo.take(_GRAM_RIGHT, axis=0)
-    # Each product r_ki r_kj of the six distinct entries (row k of the 18, k-major), and its
-    # exact rounding error (Dekker's TwoProduct), in place over the halves.
-    p = a * b
-    err = ah * bh
-    err -= p
-    err += np.multiply(ah, bl, out=a)
-    err += np.multiply(al, bh, out=bh)
-    err += np.multiply(al, bl, out=al)
-    s1, e1 = dd.two_sum(p[0:6], p[6:12])
-    s2, e2 = dd.two_sum(s1, p[12:18])
-    # s2 is within atol (at most 1/2) of 1 on the diagonal, where s2 - 1 is then exact.
-    s2[0:3] -= 1.0
-    gram = s2 + ((e1 + e2) + ((err[0:6] + err[6:12]) + err[12:18]))
-    # The error of each entry of E: the rounding of the low part's four sums and of the last
-    # one, below 4 eps (|e1| + |e2| + sum |err|) + eps |E| (doubled for safety).
-    np.abs(err, out=err)
-    small = np.abs(e1)
-    small += np.abs(e2)
-    small += err[0:6]
-    small += err[6:12]
-    small += err[12:18]
-    size_e = np.abs(gram).max(axis=0)
-    # (plus what products of subnormal size lose: the 1e-300)
-    error_e = 8.0 * _EPS * (small.max(axis=0) + size_e) + 1e-300
-    return gram, size_e, error_e
-
-
-_EPS = float(np.finfo(np.float64).eps)
-# The rounding unit of the working precision (2^-63 in 80-bit long double).
-_WIDE_EPS = float(np.finfo(_WIDE).eps)
-
-
-def _nearest_skew_sign(r: NDArray[np.float64], n: NDArray[np.float64]) -> float:
-    r"""The sign of $\mathbf n \cdot \operatorname{vee}(Q - Q^T)$, $Q$ the rotation nearest to R.
-
-    To first order in $E = R^T R - I$ (the second order is below $10^{-30}$ for a rotation
-    rounded to ``float64``), $Q = R(I - E/2)$; evaluated in exact rational arithmetic, since
-    $E$ is itself of the size of a rounding error and would be lost in ``float64``. A zero
-    product (for example a symmetric $R$, an exact half turn) gives $+1$: the convention that
-    the largest component of $\mathbf n$, which is positive by construction, stays positive.
-    """
-    f = [[Fraction(float(x)) for x in row] for row in r]
-    e = [
-        [sum(f[k][i] * f[k][j] for k in range(3)) - (1 if i == j else 0) for j in range(3)]
-        for i in range(3)
-    ]
-    re = [[sum(f[i][m] * e[m][j] for m in range(3)) for j in range(3)] for i in range(3)]
-    q = [[f[i][j] - re[i][j] / 2 for j in range(3)] for i in range(3)]
-    a = (q[2][1] - q[1][2], q[0][2] - q[2][0], q[1][0] - q[0][1])
-    dot = sum(Fraction(float(n[i])) * a[i] for i in range(3))
-    return -1.0 if dot < 0 else 1.0
-
+# The exact sign test at a half turn, looked up here on every call (so that the bench can
+# count how often it is reached).
+_nearest_skew_sign = half_turn.exact_sign
 
 # The singular values of a float64 SVD are correct to a few eps times the largest.
 _SVD_ROUNDING = 4.0 * float(np.finfo(np.float64).eps)
