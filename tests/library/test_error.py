@@ -13,7 +13,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import rodrigues.error as error_module
 from helpers import examples
+from rodrigues.closed_form import exp
 from rodrigues.cross import hat
 from rodrigues.error import (
     lagrange_bound,
@@ -463,3 +465,32 @@ def test_terms_needed_with_the_tolerance_just_above_an_error(norm: str) -> None:
         want = truncation_error_reference(phi, 10, norm=norm)  # type: ignore[arg-type]
         assert truncation_error_reference(phi, 9, norm=norm) > 1.2 * want  # type: ignore[arg-type]
         assert int(terms_needed(phi, 1.2 * float(want), norm=norm)) == 10  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("norm", "want"), [("spectral", 1.0), ("fro", math.sqrt(3.0))])
+def test_every_error_with_no_term_is_the_norm_of_a_rotation(norm: str, want: float) -> None:
+    # S_0 = 0, so Delta_0 = e^{phi [n]x} is a rotation: all its singular values are 1, its
+    # spectral norm 1 and its Frobenius norm sqrt 3, at every angle.
+    phi = np.array([0.0, 1e-300, 0.3, np.pi, 40.0])
+    got = truncation_error(phi, 0, norm, every=True)  # type: ignore[arg-type]
+    assert got.shape == (5, 1)
+    singular = np.linalg.svd(exp(phi[:, None] * np.array([0.0, 0.6, 0.8])), compute_uv=False)
+    measured = singular.max(axis=-1) if norm == "spectral" else np.sqrt((singular**2).sum(-1))
+    np.testing.assert_allclose(got[:, 0], measured, rtol=4 * EPS, atol=0)
+    assert (got[:, 0] == want).all()
+
+
+def test_terms_needed_in_several_tables_meets_its_definition(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # Angles below 100 are tabulated in chunks of neighbours; with a small chunk the angles
+    # spread over many tables. Each answer N must still be the definition's: error(N - 1) >
+    # tol >= error(M) for M = N ... N + 3, by the gamma-function remainder (independent of
+    # rodrigues.error).
+    phi = np.linspace(0.5, 60.0, 9)
+    tol = 1e-12
+    monkeypatch.setattr(error_module, "_CHUNK", 300)
+    n = terms_needed(phi, tol)
+    for x, m in zip(phi.tolist(), n.tolist(), strict=True):
+        assert remainder_gammainc(x, m - 1) > tol, (x, m)
+        assert all(remainder_gammainc(x, k) <= tol for k in range(m, m + 4)), (x, m)

@@ -76,11 +76,13 @@ def test_a_hook_calling_the_function_mid_call(case: str, hook: str) -> None:
             reenter(frame)
 
     install = sys.settrace if hook == "settrace" else sys.setprofile
+    # The hook in place before (a coverage tracer, a debugger) is put back afterwards.
+    previous = sys.gettrace() if hook == "settrace" else sys.getprofile()
     install(tracer if hook == "settrace" else profiler)  # type: ignore[operator]
     try:
         got = function(outer)
     finally:
-        install(None)
+        install(previous)
     assert len(nested) >= 5, "the hook never re-entered the library"
     assert same_bits(got, want_outer)
     assert all(same_bits(v, want_inner) for v in nested)
