@@ -21,7 +21,7 @@ from __future__ import annotations
 import functools
 import math
 import threading
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -223,6 +223,10 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         except (TypeError, ValueError):
             as_real_array(r, "R", trailing=(3, 3))
             raise
+    if r.shape == (3, 3) and r.dtype == np.float64 and _WIDE is np.longdouble and _WIDE_IS_WIDER:
+        one = _log_one(cast("NDArray[np.float64]", r), tol)
+        if one is not None:
+            return one
     n = r.size // 9
     # Blocks of a tenth of the batch, within bounds (see _BLOCK).
     block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 10))))
@@ -250,6 +254,67 @@ def _log_kernel(
     component rounded once into out."""
     worst = _check_rotation_block(r, s, tol)
     _log_block(r, s, out, worst)
+
+
+def _log_one(r: NDArray[np.float64], tol: float) -> NDArray[np.float64] | None:
+    r"""`_log_kernel()` for one float64 rotation below the half-turn branch, on Python floats
+    (the check) and long double scalars (the logarithm): the same operations in the same
+    order, so the same bits, without the fixed cost of some sixty ufunc calls on one matrix
+    (tests/library/test_bitwise.py holds the two to the same bits). None where the batch
+    kernel is needed: a matrix refused (for the message) or near a half turn.
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
+    # R^T R - I, entry by entry: |c_j|^2 - 1 and c_j . c_(j+1) for the columns c_j, summed
+    # over the rows in order.
+    c0, c1, c2 = (r00, r10, r20), (r01, r11, r21), (r02, r12, r22)
+    gram = [abs(((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2]) - 1.0) for a in (c0, c1, c2)]
+    gram += [
+        abs((a[0] * b[0] + a[1] * b[1]) + a[2] * b[2]) for a, b in ((c0, c1), (c1, c2), (c2, c0))
+    ]
+    if not all(g <= tol for g in gram):
+        return None
+    det = (r00 * (r11 * r22 - r12 * r21) + r01 * (r12 * r20 - r10 * r22)) + r02 * (
+        r10 * r21 - r11 * r20
+    )
+    if not det > 0.5:
+        return None
+    wide = _WIDE
+    # a = vee(R - R^T) = 2 sin(phi) n (eq:log-parts); t = tr R - 1 = 2 cos(phi) (eq:trace)
+    a0, a1, a2 = wide(r21) - r12, wide(r02) - r20, wide(r10) - r01
+    t = ((_MINUS_ONE + r00) + r11) + r22
+    sn = _sqrt(((_TINY_WIDE + a0 * a0) + a1 * a1) + a2 * a2)
+    phi = _arctan2(sn, t)  # eq:log-angle
+    if t >= _NEAR_PI_TRACE:
+        # omega = phi / (2 sin phi) a (eq:log-axis), the factor from sin phi alone at small
+        # angles (see _SMALL_ANGLE)
+        f = phi / sn if phi >= _SMALL_ANGLE else _arcsin(sn * _HALF_WIDE) / sn
+        return np.array([float(a0 * f), float(a1 * f), float(a2 * f)])
+    # Near a half turn (eq:log-near-pi): twice (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T,
+    # its column k of the largest diagonal entry (the first of equal ones) along n.
+    d0, d1, d2 = (wide(r00) + r00) - t, (wide(r11) + r11) - t, (wide(r22) + r22) - t
+    s12, s02, s01 = wide(r21) + r12, wide(r02) + r20, wide(r10) + r01
+    if d0 >= d1 and d0 >= d2:
+        n0, n1, n2 = d0, s01, s02
+    elif d1 >= d2:
+        n0, n1, n2 = s01, d1, s12
+    else:
+        n0, n1, n2 = s02, s12, d2
+    norm = _sqrt((n0 * n0 + n1 * n1) + n2 * n2)
+    dot = (a0 * n0 + a1 * n1) + a2 * n2
+    # The sign of n: that of n . a where it clears the rounding of R (see
+    # rodrigues._half_turn); in doubt, the batch kernel decides.
+    if not abs(dot) / norm > 576.0 * (max(gram) + 4.0 * _EPS) ** 2 + _WIDE_EPS * 8.0:
+        return None
+    scale = _copysign(phi, dot) / norm
+    return np.array([float(n0 * scale), float(n1 * scale), float(n2 * scale)])
+
+
+_MINUS_ONE = np.longdouble(-1.0)
+_HALF_WIDE = np.longdouble(0.5)
+_TINY_WIDE = np.ldexp(np.longdouble(1.0), -16000)
+_sqrt, _arctan2, _arcsin, _copysign = np.sqrt, np.arctan2, np.arcsin, np.copysign
+_EPS = float(np.finfo(np.float64).eps)
+_WIDE_EPS = float(np.finfo(np.longdouble).eps)
 
 
 def _where(flat_index: int, shape: tuple[int, ...]) -> str:

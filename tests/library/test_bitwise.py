@@ -124,3 +124,24 @@ def test_one_vector_takes_the_python_float_path_with_the_batch_bits(
     monkeypatch.setattr(closed_form, "_exp_batch", no_batch)
     for i in np.flatnonzero(single):
         assert same_bits(exp(w[i]), batched[i]), (i, w[i])
+
+
+def test_one_matrix_takes_the_scalar_path_with_the_batch_bits() -> None:
+    # A single float64 rotation is evaluated on Python floats and long double scalars unless
+    # it is refused or its half-turn sign is in doubt: the same operations in the same order
+    # as the batch kernel, so the same bits, over every branch (small angles, moderate ones,
+    # near pi, exact half turns) and many random rotations.
+    rng = np.random.default_rng(21)
+    n = unit(rng, 6000)
+    angles = np.concatenate(
+        [
+            rng.uniform(0.0, np.pi, 2000),
+            rng.uniform(2 * np.pi / 3, np.pi, 2000),
+            np.pi - 10.0 ** rng.uniform(-16, -3, 1000),
+            10.0 ** rng.uniform(-300, -1, 1000),
+        ]
+    )
+    r = np.concatenate([exp(n * angles[:, None]), mixed_rotations(500, seed=9)])
+    batched = log(r)
+    for i in range(len(r)):
+        assert same_bits(log(r[i]), batched[i]), (i, r[i])
