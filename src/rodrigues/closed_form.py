@@ -104,10 +104,10 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     Each vector takes the same operations, whatever its angle and the size of its batch, so
     ``exp(w)`` and ``exp(w[None])[0]`` are the same bits: a batch runs them as ufuncs on
     blocks of 4096 vectors with preallocated buffers (the temporary memory does not grow with
-    the batch), and a single ``float64`` vector with components up to $2^{511}$ in size runs
-    the same operations, in the same order, on Python floats (with numpy's own tangent),
-    which skips the fixed cost of some forty ufunc calls. The tests hold the two to the same
-    bits.
+    the batch), and a batch of up to 8 ``float64`` vectors with components up to $2^{511}$ in
+    size (a single vector included) runs the same operations, in the same order, on Python
+    floats (with numpy's own tangent), which skips the fixed cost of some thirty ufunc calls.
+    The tests hold the two to the same bits.
 
     References
     ----------
@@ -130,12 +130,19 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     True
     """
     w = as_real_array(omega, "omega", trailing=(3,), finite=False)
-    if w.shape == (3,) and w.dtype == np.float64:
-        w0, w1, w2 = w.tolist()
+    if w.size <= 3 * _FEW and w.dtype == np.float64:
+        vectors = w.reshape(-1, 3).tolist()
         # (a NaN fails its comparison and takes the batch path, which refuses it)
-        if abs(w0) <= _HUGE and abs(w1) <= _HUGE and abs(w2) <= _HUGE:
-            return np.array(_exp_one(w0, w1, w2)).reshape(3, 3)
+        if all(
+            abs(w0) <= _HUGE and abs(w1) <= _HUGE and abs(w2) <= _HUGE for w0, w1, w2 in vectors
+        ):
+            return np.array([_exp_one(*v) for v in vectors]).reshape((*w.shape[:-1], 3, 3))
     return _exp_batch(w)
+
+
+# Up to this many float64 vectors are evaluated one by one on Python floats (`_exp_one`):
+# below it that costs less than the kernel's few dozen ufunc calls on the whole batch.
+_FEW = 8
 
 
 def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
@@ -220,51 +227,52 @@ def _exp_kernel(
     operations on Python floats.
     """
     wt = block.T
+    # (Each ufunc writes to its last positional argument: cheaper than out= on small blocks.)
     # phi = |omega|, the rotation angle (exactly scaled where the squares would overflow).
-    np.absolute(wt, out=s.abs_w)
+    np.absolute(wt, s.abs_w)
     if _LARGEST(s.abs_w, None) <= _HUGE:
         _angle(wt, s)
     else:
         _angle_of_huge(wt, s)
     # h = phi/2, raised to the smallest subnormal where it is 0 (tan h / h is 1 there too).
     h = s.phi
-    np.multiply(s.phi, _HALF, out=h)
-    np.fmax(h, _SMALLEST, out=h)
+    np.multiply(s.phi, _HALF, h)
+    np.fmax(h, _SMALLEST, h)
     # u = (tan h / h) omega = 2 g, twice the Gibbs vector g = tan(phi/2) n
     # (eq:stable-coefficients). Below h = 2^-27 numpy's tan h is h itself (the relative
     # correction h^2/3 is under 2^-55): u = omega exactly, no division by a tiny angle.
-    np.tan(h, out=s.tan_h)
-    np.divide(s.tan_h, h, out=s.tan_h)
-    np.multiply(s.tan_h, wt, out=s.u)
+    np.tan(h, s.tan_h)
+    np.divide(s.tan_h, h, s.tan_h)
+    np.multiply(s.tan_h, wt, s.u)
     np.copyto(s.u3, s.u_0)
     # g = u/2, the Gibbs vector itself (and g_3 = g_0).
-    np.multiply(s.u4, _HALF, out=s.g4)
+    np.multiply(s.u4, _HALF, s.g4)
     # s_i = 2 g_i^2; X_i = s_j + s_k = 2(g_j^2 + g_k^2), Y_i = 2 + s_i = 2(1 + g_i^2).
-    np.multiply(s.g, s.u, out=s.s)
-    np.add(s.s_1, s.s_2, out=s.x_0)
-    np.add(s.s_0, s.s_21, out=s.x_12)
-    np.add(s.s, _TWO, out=s.y)
+    np.multiply(s.g, s.u, s.s)
+    np.add(s.s_1, s.s_2, s.x_0)
+    np.add(s.s_0, s.s_21, s.x_12)
+    np.add(s.s, _TWO, s.y)
     # e_i = 2/(X_i + Y_i) = 1/(1 + g.g) = cos^2(phi/2), formed for each i from the same X_i
     # and Y_i as the diagonal below: that consistency halves the diagonal's worst error.
-    np.add(s.x, s.y, out=s.e)
-    np.divide(_TWO, s.e, out=s.e)
+    np.add(s.x, s.y, s.e)
+    np.divide(_TWO, s.e, s.e)
     # Diagonal (eq:rodrigues-entries): R_ii = 1 - e X_i = e Y_i - 1. Subtracting the smaller
     # of e X_i, e Y_i from 1 halves the rounding error of either plain form (1 - e X near pi,
     # e Y - 1 near 0), and Y_i - X_i carries the sign.
-    np.subtract(s.y, s.x, out=s.d)
+    np.subtract(s.y, s.x, s.d)
     np.minimum(s.x, s.y, out=s.y)
-    np.multiply(s.y, s.e, out=s.y)
-    np.subtract(_ONE, s.y, out=s.y)
-    np.copysign(s.y, s.d, out=res[0::4])
+    np.multiply(s.y, s.e, s.y)
+    np.subtract(_ONE, s.y, s.y)
+    np.copysign(s.y, s.d, res[0::4])
     # Off the diagonal (eq:rodrigues-entries): l_i = e_i u_i = 2 e g_i, the products
     # p_ij = l_i g_j = 2e g_i g_j, and R_ij = p_ij -/+ l_k (over x and y, no longer needed).
     lin, p = s.x, s.y
-    np.multiply(s.u, s.e, out=lin)
-    np.multiply(lin, s.g_next, out=p)
-    np.subtract(s.y_01, s.x_20, out=res[1:6:4])  # R_01 = p_01 - l_2, R_12 = p_12 - l_0
-    np.add(s.y_01, s.x_20, out=res[3:8:4])  # R_10, R_21
-    np.add(s.y_2, s.x_1, out=res[2])  # R_02 = p_20 + l_1
-    np.subtract(s.y_2, s.x_1, out=res[6])  # R_20
+    np.multiply(s.u, s.e, lin)
+    np.multiply(lin, s.g_next, p)
+    np.subtract(s.y_01, s.x_20, res[1:6:4])  # R_01 = p_01 - l_2, R_12 = p_12 - l_0
+    np.add(s.y_01, s.x_20, res[3:8:4])  # R_10, R_21
+    np.add(s.y_2, s.x_1, res[2])  # R_02 = p_20 + l_1
+    np.subtract(s.y_2, s.x_1, res[6])  # R_20
 
 
 def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
@@ -307,10 +315,10 @@ def _tan(h: float) -> float:
 def _angle(wt: NDArray[np.float64], s: _ExpScratch) -> None:
     """phi = sqrt((w_0^2 + w_1^2) + w_2^2) for a (3, m) block, into the scratch's row phi."""
     sq = s.sq
-    np.multiply(wt, wt, out=sq)
-    np.add(sq[0], sq[1], out=s.phi)
-    np.add(s.phi, sq[2], out=s.phi)
-    np.sqrt(s.phi, out=s.phi)
+    np.multiply(wt, wt, sq)
+    np.add(sq[0], sq[1], s.phi)
+    np.add(s.phi, sq[2], s.phi)
+    np.sqrt(s.phi, s.phi)
 
 
 def _angle_of_huge(wt: NDArray[np.float64], s: _ExpScratch) -> None:
