@@ -16,6 +16,9 @@ lives here:
   scratch of a small batch is kept for the next call of the same size on the thread, taken
   out of its slot for the length of a call, so that a call re-entering meanwhile (a signal
   handler, a trace hook, a ``__del__``) builds its own.
+- Branches: [`Rows`][] are the rows of a block that a branch of a kernel needs, so that
+  the branch is written once whether it runs on those rows gathered or, in small blocks
+  where a ufunc call costs more than its arithmetic, on every row with the rest discarded.
 - Messages: a kernel raises [`RowError`][] with the row of its block and the message;
   the loop turns that row into `` at index (i, j)`` of the argument as given, so the input
   never travels down into kernels to word an error.
@@ -34,8 +37,9 @@ from numpy.typing import NDArray
 
 from rodrigues._validation import at_index
 
-__all__ = ["RowError", "Scratch", "batched", "defaults_scope", "numpy_defaults"]
+__all__ = ["RowError", "Rows", "Scratch", "batched", "defaults_scope", "numpy_defaults"]
 
+_A = TypeVar("_A", bound=np.generic)
 _P = ParamSpec("_P")
 _T = TypeVar("_T")
 
@@ -103,6 +107,35 @@ class RowError(Exception):
     def __init__(self, row: int, message: str, within: tuple[int, ...] = ()) -> None:
         super().__init__(message)
         self.row, self.message, self.within = row, message, within
+
+
+class Rows:
+    """The rows of a block (its last axis) where ``mask`` holds, for a branch of a kernel.
+
+    ``dense``: the branch runs on every row and only the masked rows of its results are
+    kept (`take` is the array itself, `put` a masked copy); else the rows are gathered
+    (`take` copies them, `put` scatters the results back). ``rows`` and ``valid`` tell the
+    branch which of its columns are which rows: the gathered row numbers (None when dense),
+    and the mask when dense (None when gathered).
+    """
+
+    __slots__ = ("mask", "rows", "valid")
+
+    def __init__(self, mask: NDArray[np.bool_], *, dense: bool) -> None:
+        self.mask = mask
+        self.rows = None if dense else mask.nonzero()[0]
+        self.valid = mask if dense else None
+
+    def take(self, x: NDArray[_A]) -> NDArray[_A]:
+        """The branch's columns of ``x``, an array whose last axis is the block's rows."""
+        return x if self.rows is None else x.take(self.rows, axis=-1)
+
+    def put(self, out: NDArray[Any], values: NDArray[Any]) -> None:
+        """Write the branch's results ``values`` (columns as `take` gave them) into ``out``."""
+        if self.rows is None:
+            np.copyto(out, values, where=self.mask, casting="same_kind")
+        else:
+            out[..., self.rows] = values
 
 
 class Scratch(Protocol):

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from rodrigues import _half_turn as half_turn
-from rodrigues._engine import RowError, batched, numpy_defaults
+from rodrigues._engine import RowError, Rows, batched, numpy_defaults
 from rodrigues._numeric import power_of_two_scale
 from rodrigues._validation import as_real_array, as_tolerance, at_index
 
@@ -537,10 +537,10 @@ def _log_block(
     """
     a, t, sn, phi, f = s.a, s.t, s.sn, s.phi, s.f
     wide = s.wide
-    # a = vee(R - R^T) = 2 sin(phi) n.
+    # a = vee(R - R^T) = 2 sin(phi) n (eq:log-parts).
     np.subtract(s.x, s.y, out=a, dtype=wide)
-    # t = tr R - 1 = 2 cos(phi). In long double the three float64 diagonal entries add up with
-    # errors of order 2^-64; where long double is float64 itself, t is summed as
+    # t = tr R - 1 = 2 cos(phi) (eq:trace). In long double the three float64 diagonal entries
+    # add up with errors of order 2^-64; where long double is float64 itself, t is summed as
     # 2 + sum (R_ii - 1) instead: each R_ii - 1 is exact (Sterbenz) for R_ii >= 1/2, so the
     # trace's rounding is then that of 1 - cos(phi), not of 3.
     if _WIDE_IS_WIDER:
@@ -549,46 +549,31 @@ def _log_block(
         np.subtract(s.diag, s.one, out=s.trace_tmp, dtype=wide)
         np.add.reduce(s.trace_tmp, axis=0, out=t)
         np.add(t, s.two, out=t)
+    # sn = |a| = 2 sin(phi)
     np.multiply(a, a, out=s.sq)
     np.add.reduce(s.sq, axis=0, out=sn, initial=s.tiny)
     np.sqrt(sn, out=sn)
-    # atan2 of (2 sin, 2 cos): accurate at 0 and at pi, unlike arccos of the trace.
+    # phi = atan2(2 sin, 2 cos) (eq:log-angle): accurate at 0 and at pi, unlike arccos of the
+    # trace.
     np.arctan2(sn, t, out=phi)
+    # omega = f a with f = phi / (2 sin phi) (eq:log-axis)
     np.divide(phi, sn, out=f)
-    dense = s.wide_entries is not None
     # The least angle and trace say whether any row needs the branches below.
     least_phi, least_t = np.minimum.reduce(s.phi_t, axis=1)
-    # Small angles: without the trace, see _SMALL_ANGLE.
+    dense = s.wide_entries is not None
     if least_phi < _SMALL_ANGLE:
-        small = phi < s.small
-        if dense:
-            np.copyto(f, _small_angle_factor(sn, s), where=small)
-        else:
-            rows = small.nonzero()[0]
-            f[rows] = _small_angle_factor(sn.take(rows), s)
+        # Small angles: f from sin(phi) alone, without the trace (see _SMALL_ANGLE).
+        small = Rows(phi < s.small, dense=dense)
+        small.put(f, _small_angle_factor(small.take(sn), s))
     np.multiply(a, f, out=out)
     if least_t < _NEAR_PI_TRACE:
-        near = t < s.near_pi
-        if dense:
-            entries = [s.diag, s.x, s.y]
-            v = _near_pi(entries, a, t, phi, rows=None, valid=near, r=r, gram_max=gram_max)
-            np.copyto(out, v, where=near, casting="same_kind")
-        else:
-            rows = near.nonzero()[0]
-            a_, t_, phi_ = a.take(rows, axis=1), t.take(rows), phi.take(rows)
-            # (The entries' copies are the callee's alone, freed as soon as it is done with
-            # them.)
-            v = _near_pi(
-                [s.diag.take(rows, axis=1), s.x.take(rows, axis=1), s.y.take(rows, axis=1)],
-                a_,
-                t_,
-                phi_,
-                rows=rows,
-                valid=None,
-                r=r,
-                gram_max=gram_max,
-            )
-            out[:, rows] = v
+        # Near a half turn: the axis from the symmetric part (eq:log-near-pi). (The entries'
+        # copies are the callee's alone, freed as soon as it is done with them.)
+        near = Rows(t < s.near_pi, dense=dense)
+        entries = [near.take(s.diag), near.take(s.x), near.take(s.y)]
+        a_, t_, phi_ = near.take(a), near.take(t), near.take(phi)
+        v = _near_pi(entries, a_, t_, phi_, near=near, r=r, gram_max=gram_max)
+        near.put(out, v)
 
 
 def _small_angle_factor(sn: NDArray[np.floating[Any]], s: _Scratch) -> NDArray[np.floating[Any]]:
@@ -614,8 +599,7 @@ def _near_pi(
     t: NDArray[np.floating[Any]],
     phi: NDArray[np.floating[Any]],
     *,
-    rows: NDArray[np.intp] | None,
-    valid: NDArray[np.bool_] | None,
+    near: Rows,
     r: NDArray[np.float64],
     gram_max: float,
 ) -> NDArray[np.floating[Any]]:
@@ -624,9 +608,9 @@ def _near_pi(
 
     The arguments are k columns of the block's rows: ``entries`` = [the diagonal,
     (R_21, R_02, R_10), (R_12, R_20, R_01)] (a list, emptied once read), a = vee(R - R^T),
-    ``t`` = tr R - 1 and the angle; ``rows`` are their rows in the block (None: all of them,
-    of which only those ``valid`` are wanted), ``r`` the block and ``gram_max`` its largest
-    $|R^T R - I|$ entry. Every matrix takes the same operations in any batch.
+    ``t`` = tr R - 1 and the angle, taken by ``near`` (the rows of the block near a half
+    turn); ``r`` is the block and ``gram_max`` its largest $|R^T R - I|$ entry, from the
+    check. Every matrix takes the same operations in any batch.
     """
     wide = t.dtype
     # Twice (R + R^T)/2 - cos(phi) I = (1 - cos phi) n n^T: the diagonal 2 R_ii - t and the
@@ -658,8 +642,8 @@ def _near_pi(
         a=a,
         n=n,
         r=r,
-        rows=rows,
-        valid=valid,
+        rows=near.rows,
+        valid=near.valid,
         gram_max=gram_max,
         exact=_nearest_skew_sign,
     )
