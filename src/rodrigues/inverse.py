@@ -188,14 +188,17 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     [Performance and accuracy](../performance.md) shows the errors and the speed beside
     SciPy's, which ``log`` is no slower than at any batch size.
 
-    One kernel serves a single matrix and every batch, with the same operations for a
-    matrix alone and in any batch, so ``log(R)`` and ``log(R[None])[0]`` are the same bits.
-    Batches are evaluated in blocks of a tenth of the batch (from 1024 to 4096 matrices)
-    with preallocated buffers, so that the temporary memory stays below about twice the
-    output; the branches for small angles and half turns run only where a row of the block
-    needs them. At a half turn the sign test needs the nearest rotation's skew part, which is of
-    the size of a rounding error: it is evaluated in double-double arithmetic, so that exact
-    half turns cost a small multiple of other rotations, and exact rational arithmetic is
+    Every matrix takes the same operations alone and in any batch, so ``log(R)`` and
+    ``log(R[None])[0]`` are the same bits: a single ``float64`` matrix runs the batch
+    kernel's operations, in the same order, on Python floats and ``longdouble`` scalars
+    (the batch kernel itself where the matrix is refused or the sign at a half turn is in
+    doubt), and the tests hold the two to the same bits. Batches are evaluated in blocks of
+    a tenth of the batch (from 1024 to 4096 matrices) with preallocated buffers, so that the
+    temporary memory stays below about twice the output; the branches for small angles and
+    half turns run only where a row of the block needs them. At a half turn the sign test
+    needs the nearest rotation's skew part, which is of the size of a rounding error: it is
+    evaluated in double-double arithmetic, so that exact half turns cost a small multiple of
+    other rotations, and exact rational arithmetic is
     left to the (practically never seen) cases that double-double cannot decide.
 
     Examples
