@@ -23,6 +23,12 @@ minutes (for example a series of an angle above about 6500 summed past its large
 
 mpmath is an optional dependency (the ``reference`` extra); it is imported when a function is
 called, and a missing install raises an `ImportError` saying how to get it.
+
+Two screens need no mpmath: `exp_long_double` and `log_long_double` evaluate the same objects
+in numpy's ``longdouble``, by other formulas than the library's, vectorised and unrounded,
+with their precision stated where ``longdouble`` is wider than ``float64``. The tests and the
+benchmark estimate the errors of $10^5$ samples with them and measure only the largest
+against the references.
 """
 
 from __future__ import annotations
@@ -47,8 +53,10 @@ from rodrigues.error import MAX_TERMS
 
 __all__ = [
     "euler_series_reference",
+    "exp_long_double",
     "exp_reference",
     "expm_series_reference",
+    "log_long_double",
     "log_reference",
     "truncation_error_reference",
 ]
@@ -663,3 +671,190 @@ def truncation_error_reference(
                 r = mp.sqrt(3) if n_terms == 0 else mp.sqrt(2) * r
             out[idx] = r
         return _out(mp, out, as_mpmath)
+
+
+# The long double screens: fast evaluations in numpy's ``longdouble``, by other formulas than
+# the library's, for finding the worst of 10^5 samples before mpmath measures them.
+
+#: Whether numpy's ``longdouble`` carries more bits than ``float64`` here (the x87 80-bit
+#: format of x86-64 Linux has a 64-bit significand): the precision `exp_long_double` and
+#: `log_long_double` state holds only where it does.
+LONG_DOUBLE_IS_EXTENDED = bool(np.finfo(np.longdouble).nmant >= 63)
+#: The bound on the error of `exp_long_double` and `log_long_double`, in units of $2^{-64}$
+#: (the unit roundoff of an 80-bit long double) and of $\max(1, \|\boldsymbol\omega\|)$
+#: (exp) or $\|\boldsymbol\omega\|$ (log); `tests/library/test_long_double.py` measures it.
+LONG_DOUBLE_ERROR_UNITS = 16
+#: How far from orthogonal $\max_{ij}|(R^TR - I)_{ij}|$ a matrix given to `log_long_double`
+#: may be: three Newton-Schulz steps take that to below long double's resolution.
+LONG_DOUBLE_ORTHOGONALITY = 1e-6
+
+
+def _hat_long_double(w: NDArray[np.longdouble]) -> NDArray[np.longdouble]:
+    k = np.zeros((*w.shape[:-1], 3, 3), dtype=np.longdouble)
+    k[..., 0, 1], k[..., 0, 2], k[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
+    k[..., 1, 0], k[..., 2, 0], k[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
+    return k
+
+
+def exp_long_double(omega: ArrayLike) -> NDArray[np.longdouble]:
+    r"""The rotation $e^{[\boldsymbol\omega]_\times}$ in numpy's ``longdouble``, unrounded.
+
+    Parameters
+    ----------
+    omega : array_like of shape (..., 3)
+        Rotation vectors, read exactly.
+
+    Returns
+    -------
+    numpy.ndarray of shape (..., 3, 3), dtype ``longdouble``
+        Rodrigues' formula evaluated in long double. Where ``longdouble`` has a 64-bit
+        significand (`LONG_DOUBLE_IS_EXTENDED`), every entry is within
+        `LONG_DOUBLE_ERROR_UNITS` $\cdot 2^{-64} \max(1, \|\boldsymbol\omega\|)$ of the
+        exact value: below $2^{-60}$, a 256th of a ``float64`` epsilon, up to $\phi = 1$.
+        Elsewhere (``longdouble`` is ``float64`` on Windows and macOS on arm64) it is a
+        ``float64`` evaluation, with no such guarantee.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For input that is not a finite real array of shape ``(..., 3)``.
+
+    Notes
+    -----
+    A screen, not a reference: vectorised numpy where [`exp_reference`][] loops over mpmath
+    numbers, so that the errors of $10^5$ samples can be estimated and only the largest
+    measured in mpmath.
+    It is written apart from [`rodrigues.exp`][], in another form of the formula,
+    \eqref{eq:rodrigues-omega} with $1 - \cos\phi = 2\sin^2(\phi/2)$,
+    \eqref{eq:half-angle}:
+    $I + \frac{\sin\phi}{\phi}[\boldsymbol\omega]_\times +
+    \frac{2\sin^2(\phi/2)}{\phi^2}[\boldsymbol\omega]_\times^2$. The bound holds for the
+    angle classes of the benchmark (up to $\|\boldsymbol\omega\| = 10^6$), where it is
+    measured (`tests/library/test_long_double.py`, against [`exp_reference`][]).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.reference import exp_long_double
+    >>> R = exp_long_double([0.0, 0.0, np.pi / 2])
+    >>> R.dtype == np.longdouble
+    True
+    >>> np.round(R.astype(np.float64), 15) + 0.0
+    array([[ 0., -1.,  0.],
+           [ 1.,  0.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    v = as_real_array(omega, "omega", trailing=(3,)).astype(np.longdouble)
+    phi = np.sqrt((v * v).sum(axis=-1))
+    safe = np.where(phi > 0, phi, 1)
+    a = np.where(phi > 0, np.sin(phi) / safe, 1)
+    b = np.where(phi > 0, 2 * (np.sin(phi / 2) / safe) ** 2, 0.5)
+    k = _hat_long_double(v)
+    eye = np.eye(3, dtype=np.longdouble)
+    r: NDArray[np.longdouble] = eye + a[..., None, None] * k + b[..., None, None] * (k @ k)
+    return r
+
+
+def log_long_double(R: ArrayLike) -> NDArray[np.longdouble]:
+    r"""The rotation vector of the rotation nearest to $R$ in numpy's ``longdouble``.
+
+    Parameters
+    ----------
+    R : array_like of shape (..., 3, 3)
+        Matrices within `LONG_DOUBLE_ORTHOGONALITY` of orthogonal
+        ($\max_{ij}|(R^TR - I)_{ij}|$), with $\det R > 0$, read exactly.
+
+    Returns
+    -------
+    numpy.ndarray of shape (..., 3), dtype ``longdouble``
+        The principal logarithm $\boldsymbol\omega$ of the rotation $Q$ nearest to $R$, as
+        [`log_reference`][] defines it, unrounded. Where ``longdouble`` has a 64-bit significand
+        (`LONG_DOUBLE_IS_EXTENDED`), every component is within
+        `LONG_DOUBLE_ERROR_UNITS` $\cdot 2^{-64}\|\boldsymbol\omega\|$ of
+        [`log_reference`][]'s, with one exception: a half turn whose skew part is below long
+        double's resolution (about $10^{-19}$) but not zero may get $-\boldsymbol\omega$
+        (an exactly symmetric $R$ gets `log_reference`'s choice: the largest-magnitude
+        component positive). Elsewhere it is a ``float64`` evaluation, with no such
+        guarantee.
+
+    Raises
+    ------
+    TypeError, ValueError
+        For input that is not a finite real array of shape ``(..., 3, 3)``, or a matrix
+        farther from orthogonal than `LONG_DOUBLE_ORTHOGONALITY` or with $\det R \le 0$
+        (the message gives its index).
+
+    Notes
+    -----
+    A screen, not a reference (see [`exp_long_double`][]), written apart from
+    [`rodrigues.log`][]: three Newton-Schulz steps $Q \leftarrow Q(3I - Q^TQ)/2$ take $R$ to
+    its orthogonal polar factor (each squares the distance from orthogonal), then $Q$'s
+    quaternion is read from its largest diagonal entry or its trace, whichever is largest, and
+    $\phi = 2\operatorname{atan2}(\|\mathbf q\|, q_0)$: the logarithm of
+    \eqref{eq:log-angle} and \eqref{eq:log-axis} by another route. The bound is measured on
+    the angle classes of the benchmark (`tests/library/test_long_double.py`, against
+    [`log_reference`][]).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from rodrigues.reference import exp_long_double, log_long_double
+    >>> w = np.array([0.1, -0.7, 0.3])
+    >>> R = exp_long_double(w).astype(np.float64)
+    >>> bool(np.allclose(log_long_double(R).astype(np.float64), w, rtol=1e-15, atol=0))
+    True
+    >>> log_long_double(np.diag([-1.0, -1.0, 1.0])).astype(np.float64)  # a half turn about z
+    array([0.        , 0.        , 3.14159265])
+    """
+    given = as_real_array(R, "R", trailing=(3, 3))
+    batch = given.shape[:-2]
+    q = given.astype(np.longdouble).reshape(-1, 3, 3)
+    eye = np.eye(3, dtype=np.longdouble)
+    gram = np.swapaxes(q, -1, -2) @ q
+    off = np.abs(gram - eye).max(axis=(-2, -1))
+    det = np.einsum("ni,ni->n", q[:, 0], np.cross(q[:, 1], q[:, 2]))
+    bad = ~((off <= LONG_DOUBLE_ORTHOGONALITY) & (det > 0))
+    if bad.any():
+        first = int(np.flatnonzero(bad)[0])
+        where = at_index(np.unravel_index(first, batch)) if batch else ""
+        msg = (
+            f"R must be within {LONG_DOUBLE_ORTHOGONALITY:g} of a rotation (max |R^T R - I| "
+            f"and det R > 0); got max |R^T R - I| = {float(off[first]):.3g} and det R = "
+            f"{float(det[first]):.3g}{where}"
+        )
+        raise ValueError(msg)
+    for _ in range(3):
+        q = q @ (1.5 * eye - 0.5 * (np.swapaxes(q, -1, -2) @ q))
+    tr = q[:, 0, 0] + q[:, 1, 1] + q[:, 2, 2]
+    quat = np.empty((q.shape[0], 4), dtype=np.longdouble)
+    # The quaternion from the largest of 1 + tr and the 1 + 2 Q_ii - tr (each 4 q_i^2):
+    # dividing by the largest component loses nothing.
+    case = np.stack([tr, q[:, 0, 0], q[:, 1, 1], q[:, 2, 2]], axis=-1).argmax(axis=-1)
+    for c in range(4):
+        m = case == c
+        a = q[m]
+        if c == 0:
+            q0 = np.sqrt(1 + tr[m]) / 2
+            quat[m, 0] = q0
+            quat[m, 1] = (a[:, 2, 1] - a[:, 1, 2]) / (4 * q0)
+            quat[m, 2] = (a[:, 0, 2] - a[:, 2, 0]) / (4 * q0)
+            quat[m, 3] = (a[:, 1, 0] - a[:, 0, 1]) / (4 * q0)
+        else:
+            i, j, k = c - 1, c % 3, (c + 1) % 3
+            qi = np.sqrt(1 + 2 * a[:, i, i] - tr[m]) / 2
+            quat[m, 1 + i] = qi
+            quat[m, 0] = (a[:, k, j] - a[:, j, k]) / (4 * qi)
+            quat[m, 1 + j] = (a[:, j, i] + a[:, i, j]) / (4 * qi)
+            quat[m, 1 + k] = (a[:, k, i] + a[:, i, k]) / (4 * qi)
+    quat[quat[:, 0] < 0] *= -1
+    # An exactly symmetric R (a half turn): +-pi n are both logarithms; take log_reference's.
+    flat = given.reshape(-1, 3, 3)
+    half = np.flatnonzero((flat == np.swapaxes(flat, -1, -2)).all(axis=(-2, -1)) & (tr < 0))
+    big = np.abs(quat[half, 1:]).argmax(axis=-1)
+    quat[half[quat[half, 1 + big] < 0]] *= -1
+    vec = quat[:, 1:]
+    norm = np.sqrt((vec * vec).sum(axis=-1))
+    angle = 2 * np.arctan2(norm, quat[:, 0])
+    factor = np.where(norm > 0, angle / np.where(norm > 0, norm, 1), 2)
+    w: NDArray[np.longdouble] = (factor[:, None] * vec).reshape((*batch, 3))
+    return w

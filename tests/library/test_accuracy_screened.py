@@ -3,7 +3,7 @@
 A few dozen samples find only the typical error, not the worst: over 10^5 samples the largest
 error of exp is about three times the largest of 300. Every sample's error is estimated here
 against an evaluation in long double written independently of the library (the one the bench
-screens with, ``rodrigues_site.wide``), and the samples with the largest estimates are
+screens with, `rodrigues.reference.exp_long_double` and `log_long_double`), and the samples with the largest estimates are
 measured against the 60-digit mpmath reference; the bounds asserted are what the documentation
 claims, and the measurements also check that the screen agrees with mpmath on them.
 
@@ -15,17 +15,16 @@ bound.
 
 from __future__ import annotations
 
-import importlib
 from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 import pytest
 
 from rodrigues import _guarantees as guarantees
 from rodrigues import exp, log
-from rodrigues.reference import exp_reference, log_reference
-from rodrigues_site import wide
+from rodrigues.reference import exp_long_double, exp_reference, log_long_double, log_reference
+from rodrigues_site.bench.accuracy import exp_scale
+from rodrigues_site.bench.report import render
 
 EPS = float(np.finfo(np.float64).eps)
 N = 20_000
@@ -36,11 +35,6 @@ needs_long_double = pytest.mark.skipif(
 )
 #: Samples per regime measured against mpmath alone, without the long-double screen.
 SMALL = 1000
-
-
-@pytest.fixture(scope="module")
-def bench() -> ModuleType:
-    return importlib.import_module("rodrigues_site.bench")
 
 
 def samples(regime: str) -> np.ndarray:
@@ -81,12 +75,12 @@ EXP_BOUND = {
 
 @needs_long_double
 @pytest.mark.parametrize("regime", list(EXP_BOUND))
-def test_exp_worst_error(bench: ModuleType, regime: str) -> None:
+def test_exp_worst_error(regime: str) -> None:
     w = samples(regime)
     r = exp(w)
-    scale = bench.exp_scale(w)
+    scale = exp_scale(w)
     estimate = (
-        np.abs(r.astype(np.longdouble) - wide.exp_wide(w)).max(axis=(-2, -1)).astype(float)
+        np.abs(r.astype(np.longdouble) - exp_long_double(w)).max(axis=(-2, -1)).astype(float)
         / scale
         / EPS
     )
@@ -105,10 +99,10 @@ def test_exp_worst_error(bench: ModuleType, regime: str) -> None:
 
 @needs_long_double
 @pytest.mark.parametrize("regime", ["moderate", "near-pi", "pi"])
-def test_log_worst_error(bench: ModuleType, regime: str) -> None:
-    rr = wide.exp_wide(samples(regime)).astype(np.float64)
+def test_log_worst_error(regime: str) -> None:
+    rr = exp_long_double(samples(regime)).astype(np.float64)
     got = log(rr)
-    ref = wide.log_wide(rr)
+    ref = log_long_double(rr)
     norm = np.sqrt((ref * ref).sum(axis=-1)).astype(float)
     estimate = np.abs(got.astype(np.longdouble) - ref).max(axis=-1).astype(float) / norm / EPS
 
@@ -136,8 +130,7 @@ def test_exp_worst_error_against_mpmath_alone(regime: str) -> None:
     # Every sample of a smaller draw, against the 60-digit reference: needs no long double.
     w = samples(regime)[:SMALL]
     r = exp(w)
-    phi = np.linalg.norm(w, axis=-1)
-    scale = np.where(phi > np.pi, phi, 1.0)  # absolute up to pi, relative to |omega| beyond
+    scale = exp_scale(w)  # absolute up to pi, relative to |omega| beyond
     error = np.abs(exp_reference(w, as_mpmath=True) - r.astype(object)).astype(float)
     worst = float((error.max(axis=(-2, -1)) / scale).max() / EPS)
     assert worst <= EXP_BOUND[regime], (regime, worst)
@@ -195,14 +188,14 @@ def test_the_documents_quote_the_guarantees() -> None:
         assert "performance.md" in doc or "Performance and accuracy" in doc
 
 
-def test_the_page_shows_the_committed_results(bench: ModuleType) -> None:
+def test_the_page_shows_the_committed_results() -> None:
     # The tables on the page are rendered from docs/data/bench.json by the bench itself, and
     # every measured worst error there is within its bound.
     import json
 
     results = json.loads((ROOT / "docs" / "data" / "bench.json").read_text())
     tables = (ROOT / "docs" / "data" / "bench-tables.txt").read_text()
-    assert tables == bench.render(results)
+    assert tables == render(results)
     assert {row["n"] for row in results["speed"]} == set(guarantees.BATCH_SIZES)
     for row in results["accuracy"]:
         if row["bound_eps"] is not None:

@@ -18,7 +18,8 @@ from scipy.spatial.transform import Rotation
 
 from rodrigues import exp, inverse, log
 from rodrigues.reference import exp_reference, log_reference
-from rodrigues_site.bench import near_half_turns, plain_exp
+from rodrigues_site.bench.kernels import plain_exp
+from rodrigues_site.bench.samples import near_half_turns
 
 EPS = float(np.finfo(np.float64).eps)
 

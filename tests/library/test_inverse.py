@@ -44,9 +44,10 @@ def regimes() -> dict[str, np.ndarray]:
 
 # The issue's target is 1.0 eps everywhere. log evaluates in numpy's longdouble: with the x87
 # 80-bit format (64-bit significand, x86-64 Linux, where this project's CI runs) the worst
-# cases over 10^5 samples per regime (scripts/rodrigues_site/bench.py) are 0.63 at small angles, 0.58 at
-# moderate ones, and 0.41 near pi and at the float nearest pi; the bounds keep a little
-# room. Where longdouble is only float64 the same formulas reach 2.0 (see below).
+# cases over 10^5 samples per regime (scripts/rodrigues_site/bench/accuracy.py) are 0.63 at
+# small angles, 0.58 at moderate ones, and 0.41 near pi and at the float nearest pi; the
+# bounds keep a little room. Where longdouble is only float64 the same formulas reach 2.0
+# (see below).
 EXTENDED = np.finfo(np.longdouble).nmant >= 63
 LOG_BOUND_EPS = {
     "zero": 0.0,
@@ -109,8 +110,8 @@ def test_exp_of_log_round_trip(name: str) -> None:
     r = exp(regimes()[name])
     back = exp(log(r))
     # The issue's target is 2 eps; log's docstring claims 5, the worst measured being 3.5 over
-    # scripts/rodrigues_site/bench.py's 10^5 samples per regime and 4.5 over 2 x 10^5 in [3.0, 3.1]
-    # (test_accuracy_screened.py checks 20000 per regime). It cannot be
+    # scripts/rodrigues_site/bench/accuracy.py's 10^5 samples per regime and 4.5 over
+    # 2 x 10^5 in [3.0, 3.1] (test_accuracy_screened.py checks 20000 per regime). It cannot be
     # exact: R = exp(w) is itself up to 2.7 eps from a rotation, and near pi the components
     # of omega lie in [2, 4), where float64's spacing is 2 eps; correctly rounded log and exp
     # give 2.0 on the same matrices.

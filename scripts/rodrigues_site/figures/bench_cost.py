@@ -5,8 +5,9 @@ times anything, so the figure is the same on every build until the next benchmar
 time per vector of [`exp()`][rodrigues.closed_form.exp] and per matrix of
 [`log()`][rodrigues.inverse.log] at each batch size N (N = 1 is one vector or one matrix
 without a batch dimension), and of ``scipy.spatial.transform.Rotation`` measured in the same
-run, both axes logarithmic, and of the least numpy kernel (``scripts/rodrigues_site/bench.py``: the work every
-numpy exp or log does whatever its formula), timed in turns with both. Only the ratios between
+run, both axes logarithmic, and of the least numpy kernel
+(``scripts/rodrigues_site/bench/kernels.py``: the work every numpy exp or log does whatever
+its formula), timed in turns with both. Only the ratios between
 the lines carry over to another machine.
 """
 
@@ -27,7 +28,7 @@ DATA = ROOT / "docs" / "data" / "bench.json"
 
 
 def load(path: Path = DATA) -> dict[str, Any]:
-    """The benchmark results written by ``scripts/rodrigues_site/bench.py --output``."""
+    """The benchmark results written by ``python -m rodrigues_site.bench --output``."""
     results: dict[str, Any] = json.loads(path.read_text())
     return results
 
