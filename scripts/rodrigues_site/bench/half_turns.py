@@ -42,10 +42,10 @@ def exact_fallbacks(r: np.ndarray) -> int:
     count = 0
     exact = inverse._nearest_skew_sign
 
-    def counted(r: np.ndarray, n: np.ndarray) -> float:
+    def counted(*args: Any) -> Any:
         nonlocal count
         count += 1
-        return exact(r, n)
+        return exact(*args)
 
     inverse._nearest_skew_sign = counted
     try:
@@ -61,14 +61,14 @@ def near_half_turn_rows(repeats: int, samples: int) -> list[dict[str, Any]]:
     n = 5000
     rng = np.random.default_rng(11)
     cases = {"ordinary rotations": exp(rng.normal(size=(n, 3))), **near_half_turns(n)}
+    many = near_half_turns(samples, seed=12)
     rows: list[dict[str, Any]] = []
     for case, r in cases.items():
         progress(f"log at {case}, N = {n:,}")
         o, s = per_item_ns(partial(log, r), partial(scipy_log, r), n, repeats, 1)
         row = {"case": case, "n": n, "ours_ns": o, "scipy_ns": s, "ratio": o / s}
         if case != "ordinary rotations":
-            many = near_half_turns(samples, seed=12)[case]
-            row["exact_per_million"] = exact_fallbacks(many) * 1e6 / samples
+            row["exact_per_million"] = exact_fallbacks(many[case]) * 1e6 / samples
             row["samples"] = samples
         rows.append(row)
     base = rows[0]["ours_ns"]
