@@ -47,11 +47,11 @@ def exact_fallbacks(r: np.ndarray) -> int:
         count += 1
         return exact(*args)
 
-    inverse._nearest_skew_sign = counted
+    setattr(inverse, "_nearest_skew_sign", counted)  # noqa: B010 (mypy: another signature)
     try:
         log(r)
     finally:
-        inverse._nearest_skew_sign = exact
+        setattr(inverse, "_nearest_skew_sign", exact)  # noqa: B010
     return count
 
 
