@@ -36,11 +36,16 @@ def exact(x: float) -> Fraction:
 
 
 def pairs(seed: int) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
-    """Two double-double arrays, each normalised (|lo| <= ulp(hi) / 2)."""
+    """Two double-double arrays, each normalised (|lo| <= ulp(hi) / 2); in the last eighth
+    the high parts cancel exactly, so that a sum is its low parts' alone."""
     a, b = draws(seed)
     c, d = draws(seed + 1)
     x = dd.two_sum(a, c * 2.0**-60)
     y = dd.two_sum(b, d * 2.0**-60)
+    last = slice(N - N // 8, N)
+    shrink = np.random.default_rng(seed).uniform(-1, 1, N // 8) * 2.0 ** -np.arange(N // 8)
+    y[0][last] = -x[0][last]
+    y[1][last] = x[1][last] * shrink
     return x, y
 
 
