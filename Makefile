@@ -89,10 +89,12 @@ bench: env
 # by name pattern, e.g. MUTANTS='rodrigues.error.*' for one module, or 'rodrigues.*0' for
 # every tenth. One worker at low priority; hypothesis draws the same examples on every run.
 # mutmut resumes where an interrupted run stopped (rm -rf mutants to start afresh).
+# rodrigues_site.mutation_run is mutmut with the functions decorated @numpy_defaults mutated
+# too (mutmut 3 skips every decorated function).
 MUTANTS ?=
 mutation: env
 	$(UV) sync --locked --group mutation
-	set -f; HYPOTHESIS_PROFILE=mutation nice -n 15 $(RUN) mutmut run --max-children 1 $(MUTANTS)
+	set -f; HYPOTHESIS_PROFILE=mutation nice -n 15 $(RUN) python -m rodrigues_site.mutation_run run --max-children 1 $(MUTANTS)
 	set -f; $(RUN) python -m rodrigues_site.mutation_summary $(MUTANTS)
 
 clean:
