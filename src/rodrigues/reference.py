@@ -706,7 +706,7 @@ def exp_long_double(omega: ArrayLike) -> NDArray[np.longdouble]:
 
     Returns
     -------
-    numpy.ndarray of shape (..., 3, 3), dtype ``longdouble``
+    numpy.ndarray of shape (..., 3, 3) and dtype longdouble
         Rodrigues' formula evaluated in long double. Where ``longdouble`` has a 64-bit
         significand (`LONG_DOUBLE_IS_EXTENDED`), every entry is within
         `LONG_DOUBLE_ERROR_UNITS` $\cdot 2^{-64} \max(1, \|\boldsymbol\omega\|)$ of the
@@ -766,7 +766,7 @@ def log_long_double(R: ArrayLike) -> NDArray[np.longdouble]:
 
     Returns
     -------
-    numpy.ndarray of shape (..., 3), dtype ``longdouble``
+    numpy.ndarray of shape (..., 3) and dtype longdouble
         The principal logarithm $\boldsymbol\omega$ of the rotation $Q$ nearest to $R$, as
         [`log_reference`][] defines it, unrounded. Where ``longdouble`` has a 64-bit significand
         (`LONG_DOUBLE_IS_EXTENDED`), every component is within
