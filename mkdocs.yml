@@ -14,12 +14,16 @@ copyright: >-
 # The URLs are part of every citation: page.html#eq-label. They stay this way for good.
 use_directory_urls: false
 strict: true
-# The formatter's settings for the pages' Python sessions: not part of the site.
+# The formatter's settings for the pages' Python sessions, and the theme's templates
+# (theme.custom_dir): not part of the site.
 exclude_docs: |
   ruff.toml
+  overrides/
 
 theme:
   name: material
+  # Material's templates, its bundle deferred (the only override).
+  custom_dir: docs/overrides
   # No font CDN: the theme's system font stack is used.
   font: false
   language: en
@@ -147,14 +151,17 @@ extra_css:
   - stylesheets/extra.css
   - stylesheets/print.css
   - stylesheets/interactive.css
+# Deferred: run once the page is parsed, in this order, after Material's bundle (deferred
+# too, docs/overrides/main.html), so a long page is not held at its end while they run.
 extra_javascript:
-  - javascripts/equations.js
-  - javascripts/figures.js
-  # The interactive figures: the library's numbers, the shared controls, then each figure.
-  - javascripts/interactive/numerics.js
-  - javascripts/interactive/controls.js
-  - javascripts/interactive/explorer.js
-  - javascripts/interactive/geometry-explorer.js
+  - path: javascripts/equations.js
+    defer: true
+  - path: javascripts/figures.js
+    defer: true
+  # Fetches the interactive figures' scripts (docs/javascripts/interactive/) on the pages
+  # that have one, and on those that instant navigation brings in.
+  - path: javascripts/interactive/loader.js
+    defer: true
 
 watch:
   - src
