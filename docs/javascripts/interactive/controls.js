@@ -322,7 +322,10 @@
       update = (fromControl) => {
         const shown = spec.draw(out);
         for (const [name, value] of Object.entries(shown.data)) {
-          figure.setAttribute(name, value);
+          // only what changed: a write, even of the same value, makes the styles be matched again
+          if (figure.getAttribute(name) !== value) {
+            figure.setAttribute(name, value);
+          }
         }
         if (fromControl && touched) {
           link.update(writeQuery(spec.query(), anchor));
@@ -353,6 +356,14 @@
     if (drawn > width) {
       const size = parseFloat(window.getComputedStyle(node).fontSize);
       node.style.fontSize = `${((size * width) / drawn).toFixed(2)}px`;
+    }
+  }
+
+  // A text set only when it changes: turning the view changes none of the readout's numbers,
+  // and an unchanged text then costs no layout of the readout.
+  function setText(node, text) {
+    if (node.textContent !== text) {
+      node.textContent = text;
     }
   }
 
@@ -406,6 +417,7 @@
     svgPanel,
     framedBox,
     fitText,
+    setText,
     numberControl,
     checkbox,
     readQuery,

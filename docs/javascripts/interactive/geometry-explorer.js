@@ -202,12 +202,12 @@
       query: () => query(state),
       draw(out) {
         const r = compute(state);
-        out.n.textContent = show(r.n);
-        out.phi.textContent = `${state.angle}\u00b0 = ${ix.format(r.phi)} rad`;
-        out.v.textContent = show(r.v);
-        out.rv.textContent = show(r.rv);
-        out.along.textContent = show(r.along);
-        out.lengths.textContent = `${norm(r.v).toFixed(4)}, ${norm(r.rv).toFixed(4)}`;
+        ix.setText(out.n, show(r.n));
+        ix.setText(out.phi, `${state.angle}\u00b0 = ${ix.format(r.phi)} rad`);
+        ix.setText(out.v, show(r.v));
+        ix.setText(out.rv, show(r.rv));
+        ix.setText(out.along, show(r.along));
+        ix.setText(out.lengths, `${norm(r.v).toFixed(4)}, ${norm(r.rv).toFixed(4)}`);
         drawing.draw(state, r);
         return {
           data: {
@@ -314,6 +314,32 @@
     return Math.hypot(px - x1 - t * dx, py - y1 - t * dy);
   }
 
+  // A label's box as drawn, relative to its (x, y): measured once, as its text never changes
+  // and its font size is set in user units. A getBBox per label per frame would force a layout
+  // of the page on every move, after the writes of the frame (measured with
+  // interactive_timing.py). Measured again once fonts finish loading; an unrendered label
+  // (a hidden figure measures 0) is not kept.
+  let measured = new WeakMap();
+  if (document.fonts && document.fonts.addEventListener) {
+    document.fonts.addEventListener("loadingdone", () => {
+      measured = new WeakMap();
+    });
+  }
+
+  function sizeOf(node) {
+    let size = measured.get(node);
+    if (!size) {
+      const box = node.getBBox();
+      const x = Number(node.getAttribute("x")) || 0;
+      const y = Number(node.getAttribute("y")) || 0;
+      size = { dx: box.x - x, dy: box.y - y, w: box.width, h: box.height };
+      if (box.width > 0) {
+        measured.set(node, size);
+      }
+    }
+    return size;
+  }
+
   const boxesMeet = (a, b) => a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
   const grow = (b, d) => ({ x0: b.x0 - d, y0: b.y0 - d, x1: b.x1 + d, y1: b.y1 + d });
 
@@ -330,29 +356,26 @@
   // (axes). A spot nearer another arrow than the label's own (`own`) costs more: the reader
   // would take the label for that arrow's.
   function placeLabels(labels, arrows, lines) {
-    // every box measured first and every label moved last: one layout, not one per label
-    const sizes = labels.map((label) => {
-      const box = label.node.getBBox();
-      const x = Number(label.node.getAttribute("x")) || 0;
-      const y = Number(label.node.getAttribute("y")) || 0;
-      return { dx: box.x - x, dy: box.y - y, w: box.width, h: box.height };
+    const sizes = labels.map((label) => sizeOf(label.node));
+    // each segment with its bounding box, which rules most spots out before clipping
+    const boxed = (name, [[x1, y1], [x2, y2]]) => ({
+      name,
+      segment: [
+        [x1, y1],
+        [x2, y2],
+      ],
+      x0: Math.min(x1, x2),
+      x1: Math.max(x1, x2),
+      y0: Math.min(y1, y2),
+      y1: Math.max(y1, y2),
     });
     const obstacles = [];
     for (const [name, segments] of Object.entries(arrows)) {
-      for (const [[x1, y1], [x2, y2]] of segments) {
-        obstacles.push({
-          name,
-          segment: [
-            [x1, y1],
-            [x2, y2],
-          ],
-          x0: Math.min(x1, x2),
-          x1: Math.max(x1, x2),
-          y0: Math.min(y1, y2),
-          y1: Math.max(y1, y2),
-        });
+      for (const segment of segments) {
+        obstacles.push(boxed(name, segment));
       }
     }
+    const guides = lines.map((segment) => boxed(null, segment));
     const placed = [];
     const spots = [];
     labels.forEach((label, i) => {
@@ -392,14 +415,17 @@
               }
             }
           }
-          for (const segment of lines) {
-            if (boxHitsSegment(box, segment)) {
+          for (const l of guides) {
+            if (boxesMeet(box, l) && boxHitsSegment(box, l.segment)) {
               cost += 0.5;
             }
           }
           if (label.own && (!best || hard < best.hard || cost < best.cost)) {
             const centre = [cx, cy];
-            const mine = Math.min(...label.own.map((seg) => reachOf(centre, seg)));
+            let mine = Infinity;
+            for (const seg of label.own) {
+              mine = Math.min(mine, reachOf(centre, seg));
+            }
             let other = Infinity;
             for (const o of obstacles) {
               if (o.name !== label.names) {
@@ -419,9 +445,21 @@
       spots.push(best.box);
     });
     labels.forEach((label, i) => {
-      label.node.setAttribute("x", (spots[i].x0 - sizes[i].dx).toFixed(1));
-      label.node.setAttribute("y", (spots[i].y0 - sizes[i].dy).toFixed(1));
+      const x = (spots[i].x0 - sizes[i].dx).toFixed(1);
+      const y = (spots[i].y0 - sizes[i].dy).toFixed(1);
+      if (label.node.getAttribute("x") !== x || label.node.getAttribute("y") !== y) {
+        label.node.setAttribute("x", x);
+        label.node.setAttribute("y", y);
+      }
     });
+  }
+
+  // A label shown or hidden, its style written only when that changes.
+  function display(node, on) {
+    const want = on ? "" : "none";
+    if (node.style.display !== want) {
+      node.style.display = want;
+    }
   }
 
   function geometryPanel(parent) {
@@ -587,7 +625,7 @@
         const order = [];
         for (const name of ["v", "rv", "n", "nxv", "across", "along", "termCos", "termSin", "termAxis"]) {
           const tip = tips[name];
-          labels[name].style.display = tip ? "" : "none";
+          display(labels[name], Boolean(tip));
           if (!tip) {
             continue;
           }
@@ -608,7 +646,7 @@
           order.push({ node: labels[name], names: name, anchors, dir: tip.dir, own: segments[name] });
         }
         const showPhi = phiAt !== null && r.phi !== 0;
-        labels.phi.style.display = showPhi ? "" : "none";
+        display(labels.phi, showPhi);
         if (showPhi) {
           order.push({ node: labels.phi, names: "phi", anchors: [[...phiAt, 0]], dir: [0, 0], own: null });
         }
