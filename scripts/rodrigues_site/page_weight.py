@@ -24,7 +24,8 @@ Then a second table: each page's bytes, its number of elements once loaded, and 
 DOM-interactive, to the load event and to the first paint of content (from the browser's
 navigation and paint timing, so the waits above do not count), each also as a ratio to the ``--baseline`` page (the site's 404 page by
 default: Material's page with no content to speak of), which is measured in the same run.
-Timings on a shared machine are noisy; the ratios are what compares. With ``--repeat N``
+Timings on a shared machine are noisy; the ratios are what compares (the load average is
+printed with them). A first load of the baseline, not counted, starts the browser's services. With ``--repeat N``
 every page is loaded N times, in N rounds over all pages, and the median of each is shown. With ``--max-mb``, the exit status is 1 when a page (other than the
 ``--except`` ones) transfers more than that many megabytes (10^6 bytes), uncompressed.
 
@@ -288,6 +289,9 @@ def main(argv: list[str] | None = None) -> int:
     with serve(site) as origin, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
         try:
+            # One load not counted: the browser's first page pays for starting its renderer and
+            # network service, which would count against whichever page comes first (404.html).
+            measure(browser, origin, baseline or measured[0])
             # Rounds over all pages, so that a busy spell of the machine slows every page alike.
             for _ in range(args.repeat):
                 for page_path in measured:
@@ -297,6 +301,8 @@ def main(argv: list[str] | None = None) -> int:
     weights = [median_weight(runs[name]) for name in measured]
     base = next((w for w in weights if w.page == baseline), None)
 
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"load average when done: {load} (on {os.cpu_count()} cores)")
     print(table([w for w in weights if w.page in pages]))
     print()
     print(timing_table([w for w in weights if w.page in pages], base, args.repeat))
