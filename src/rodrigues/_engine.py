@@ -12,10 +12,14 @@ lives here:
 - The scopes a kernel runs in: numpy's floating-point error state (the library is written
   for numpy's defaults, whatever the caller's ``errstate``) and, optionally, numpy's buffer
   size.
-- Scratch: a kernel names its buffers in a small class (attributes, not positions); a
-  scratch of a small batch is kept for the next call of the same size on the thread, taken
-  out of its slot for the length of a call, so that a call re-entering meanwhile (a signal
-  handler, a trace hook, a ``__del__``) builds its own.
+- Scratch: a kernel names its buffers in a small class (attributes, not positions). The
+  scratch of the last call is kept on the thread for the next call with blocks of the same
+  size, taken out of its slot for the length of a call, so that a call re-entering meanwhile
+  (a signal handler, a trace hook, a ``__del__``) builds its own. (Kept because a fresh
+  scratch costs more than it should: building its views costs about as much as a third of
+  a small batch's arithmetic, and a large one freed with the output can make the allocator
+  hand its pages back to the system, so that the next call pays a page fault for each; a
+  batch of 10^4 vectors took several times as long. At most some 1.5 MB per thread.)
 - Branches: [`Rows`][] are the rows of a block that a branch of a kernel needs, so that
   the branch is written once whether it runs on those rows gathered or, in small blocks
   where a ufunc call costs more than its arithmetic, on every row with the rest discarded.
@@ -151,23 +155,25 @@ _S = TypeVar("_S", bound=Scratch)
 _kept = threading.local()
 
 
-def _scratch(kind: type[_S], m: int, keep: int) -> _S:
-    """A scratch of ``kind`` for blocks of m rows: the one kept for that size on this thread,
-    taken out of its slot, or a new one."""
-    if m <= keep:
-        # One dict.pop: no signal handler or hook can run between the look and the taking,
-        # so a call that re-enters while this one runs finds the slot empty.
-        kept = _kept.__dict__.pop(kind.__qualname__, None)
-        if kept is not None and kept.fits(m):
-            scratch: _S = kept
-            return scratch
-    return kind(m)  # type: ignore[call-arg]
+def _scratch(kind: type[_S], m: int, staged: int) -> tuple[_S, NDArray[np.float64] | None]:
+    """A scratch of ``kind`` for blocks of m rows, and (if ``staged``) ``staged`` rows of m
+    for the results: the ones kept on this thread if they fit, taken out of their slot, or
+    new ones."""
+    # One dict.pop: no signal handler or hook can run between the look and the taking, so a
+    # call that re-enters while this one runs finds the slot empty and builds its own.
+    scratch, rows = _kept.__dict__.pop(kind.__qualname__, (None, None))
+    if scratch is None or not scratch.fits(m):
+        scratch = kind(m)  # type: ignore[call-arg]
+    if not staged:
+        rows = None
+    elif rows is None or rows.shape != (staged, m):
+        rows = np.empty((staged, m))
+    return scratch, rows
 
 
-def _give_back(scratch: Scratch, keep: int) -> None:
-    """Keep a small scratch for the next call on this thread, once its call is done."""
-    if scratch.m <= keep:
-        setattr(_kept, type(scratch).__qualname__, scratch)
+def _give_back(kind: type[_S], scratch: _S, rows: NDArray[np.float64] | None) -> None:
+    """Keep the scratch for the next call on this thread, once its call is done."""
+    setattr(_kept, kind.__qualname__, (scratch, rows))
 
 
 _Kernel = Callable[[NDArray[np.float64], _S, NDArray[Any]], None]
@@ -182,7 +188,6 @@ def batched(
     width: int,
     scratch: type[_S],
     block: int,
-    keep: int = 0,
     stage_above: int | None = None,
     bufsize: int | None = None,
     quiet: bool = False,
@@ -195,8 +200,8 @@ def batched(
     of more than ``stage_above`` rows, contiguous rows copied over after the kernel (strided
     writes in each of a kernel's last ufuncs cost more than one copy in large blocks). It
     raises [`RowError`][] for a bad row, turned here into a ``ValueError`` that locates it in
-    the argument. Blocks have ``min(n, block)`` rows; a scratch of at most ``keep`` rows is
-    kept for the next call of that size. With ``bufsize``, numpy's buffer size is set to it
+    the argument. Blocks have at most ``block`` rows; the scratch (at most ``block`` rows) is
+    kept on the thread for the next call with blocks of that size. With ``bufsize``, numpy's buffer size is set to it
     for blocks of at least that many rows (ufuncs that widen their operands buffer them, up to
     the buffer size in elements each: smaller buffers keep those copies small beside a large
     block's scratch). The kernels run under numpy's default error handling, or with every
@@ -206,9 +211,12 @@ def batched(
     flat = x.reshape(-1, *x.shape[x.ndim - trailing :])
     n = flat.shape[0]
     out = np.empty((n, width), dtype=x.dtype)
-    m = max(1, min(n, block))
-    s = _scratch(scratch, m, keep)
-    staged = None if stage_above is None or n <= stage_above else np.empty((width, m))
+    # As many blocks as blocks of `block` rows take, all of one size: the last one then
+    # overlaps the one before by fewer rows than there are blocks.
+    count = max(1, -(-n // block))
+    m = max(1, -(-n // count))
+    stage = stage_above is not None and n > stage_above
+    s, staged = _scratch(scratch, m, width if stage else 0)
     with np.errstate(all="ignore") if quiet else defaults_scope():
         # (Set inside the error-state scope, which since numpy 2 also scopes the buffer size.)
         previous = np.setbufsize(bufsize) if bufsize is not None and m >= bufsize else None
@@ -232,5 +240,5 @@ def batched(
         finally:
             if previous is not None:
                 np.setbufsize(previous)
-    _give_back(s, keep)
+    _give_back(scratch, s, staged)
     return out.reshape((*lead, width))

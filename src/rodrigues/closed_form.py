@@ -130,7 +130,12 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     True
     """
     w = as_real_array(omega, "omega", trailing=(3,), finite=False)
-    if w.size <= 3 * _FEW and w.dtype == np.float64:
+    if w.shape == (3,) and w.dtype == np.float64:
+        w0, w1, w2 = w.tolist()
+        # (a NaN fails its comparison and takes the batch path, which refuses it)
+        if abs(w0) <= _HUGE and abs(w1) <= _HUGE and abs(w2) <= _HUGE:
+            return np.array(_exp_one(w0, w1, w2)).reshape(3, 3)
+    elif w.size <= 3 * _FEW and w.dtype == np.float64:
         vectors = w.reshape(-1, 3).tolist()
         # (a NaN fails its comparison and takes the batch path, which refuses it)
         if all(
@@ -155,8 +160,7 @@ def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
         width=9,
         scratch=_ExpScratch,
         block=_BLOCK,
-        keep=_KEEP,
-        stage_above=_KEEP,
+        stage_above=_DIRECT,
     )
     return rows.reshape((*w.shape[:-1], 3, 3))
 
@@ -164,11 +168,9 @@ def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
 # Vectors per block: the scratch rows and the block's output stay in the L2 cache, and the
 # kernel's few dozen ufunc calls per block cost little against its arithmetic.
 _BLOCK = 4096
-# Scratch of up to this many vectors is kept (per thread, out of its slot while in use) for
-# the next call of the same size, and batches up to this size are written straight into the
-# output: for small batches, building the scratch's views would cost about as much as a third
-# of the kernel's arithmetic.
-_KEEP = 256
+# Batches of up to this many vectors are written straight into (a transposed view of) the
+# output; larger ones into contiguous rows copied over (see _engine.batched).
+_DIRECT = 256
 
 
 class _ExpScratch:
@@ -283,7 +285,9 @@ def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
     warn nor raise on underflow, whatever numpy's error state."""
     phi = math.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
     h = max(phi * 0.5, _TINIEST)
-    k = float(_tan(h)) / h
+    # numpy's tan h is h itself below 2^-27 (see _exp_kernel), where it would underflow
+    # for a subnormal h under a caller's errstate
+    k = (h if h < _TINY else float(np.tan(h))) / h
     # u = 2g, g = c the Gibbs vector (eq:stable-coefficients)
     u0, u1, u2 = k * w0, k * w1, k * w2
     c0, c1, c2 = u0 * 0.5, u1 * 0.5, u2 * 0.5
@@ -301,15 +305,6 @@ def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
 
 
 _TINIEST = float(np.finfo(np.float64).smallest_subnormal)
-
-
-def _tan(h: float) -> float:
-    """numpy's tangent of a Python float (the one the ufunc computes), which underflows
-    quietly for a subnormal h whatever the caller's error state."""
-    if h < _TINY:
-        # numpy's tan h is h itself there (see _exp_kernel), exactly.
-        return h
-    return float(np.tan(h))
 
 
 def _angle(wt: NDArray[np.float64], s: _ExpScratch) -> None:

@@ -80,10 +80,6 @@ _BLOCK_MAX = 4096
 # ufunc call costs more than its arithmetic.
 _DENSE = 64
 _BUFSIZE = 1024
-# Scratch of up to this many matrices (360 kB) is kept (per thread) for the next call of the
-# same size, once the call that used it is done: building its views costs more than the
-# arithmetic of a small batch.
-_KEEP = _BLOCK
 _kept = threading.local()
 _ATOL: dict[np.dtype[Any], float] = {}
 
@@ -241,7 +237,6 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         width=3,
         scratch=_Scratch,
         block=block,
-        keep=_KEEP,
         bufsize=_BUFSIZE,
         # Entries near the largest float overflow R^T R - I to inf: refused there, quietly;
         # and nothing in the blocks warns or raises, whatever the caller's error state.

@@ -100,9 +100,13 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
     span = time.perf_counter() - start
     rng = np.random.default_rng(0)
     wrong_inner = handled = 0
+    running = True
 
     def arm() -> None:
-        signal.setitimer(signal.ITIMER_REAL, float(rng.uniform(1e-5, 1e-5 + span)))
+        # (not once the loop is over: a handler run late must not re-arm a timer that would
+        # then fire under the default action, which ends the process)
+        if running:
+            signal.setitimer(signal.ITIMER_REAL, float(rng.uniform(1e-5, 1e-5 + span)))
 
     def handler(signum: int, frame: FrameType | None) -> None:
         nonlocal wrong_inner, handled
@@ -123,6 +127,7 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
             except ValueError:
                 wrong_outer += 1
     finally:
+        running = False
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
     assert handled >= 20, "the timer hardly fired"
