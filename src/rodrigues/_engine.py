@@ -18,8 +18,8 @@ lives here:
   (a signal handler, a trace hook, a ``__del__``) builds its own. (Kept because a fresh
   scratch costs more than it should: building its views costs about as much as a third of
   a small batch's arithmetic, and a large one freed with the output can make the allocator
-  hand its pages back to the system, so that the next call pays a page fault for each; a
-  batch of 10^4 vectors took several times as long. At most some 1.5 MB per thread.)
+  hand its pages back to the system, so that the next call pays a page fault for each. A
+  scratch has at most 4096 rows: at most about 1.3 MB kept per function and thread.)
 - Branches: [`Rows`][] are the rows of a block that a branch of a kernel needs, so that
   the branch is written once whether it runs on those rows gathered or, in small blocks
   where a ufunc call costs more than its arithmetic, on every row with the rest discarded.
