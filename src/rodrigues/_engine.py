@@ -3,10 +3,10 @@ r"""How the library's batched functions run, apart from what they compute (priva
 The public functions read as the mathematics of their chapters; what they share as programs
 lives here:
 
-- [`batched`][]: the one block loop of `exp` and `log`. A batch is cut into blocks of a
-  fixed number of rows, the last block ending at the batch's end and overlapping the one
-  before rather than being shorter, so every block fills the same scratch and a row gets the
-  same operations, hence the same bits, in any block and alone. ``float32`` blocks are
+- [`batched`][]: the one block loop of `exp` and `log`. A batch is cut into blocks of one
+  size, the last block ending at the batch's end and overlapping the one before rather than
+  being shorter, so every block fills the same scratch; a row gets the same operations,
+  hence the same bits, in any block and alone. ``float32`` blocks are
   widened to ``float64`` one at a time (the result is rounded once, on the way into the
   output).
 - The scopes a kernel runs in: numpy's floating-point error state (the library is written
