@@ -200,11 +200,11 @@ def batched(
     of more than ``stage_above`` rows, contiguous rows copied over after the kernel (strided
     writes in each of a kernel's last ufuncs cost more than one copy in large blocks). It
     raises [`RowError`][] for a bad row, turned here into a ``ValueError`` that locates it in
-    the argument. Blocks have at most ``block`` rows; the scratch (at most ``block`` rows) is
-    kept on the thread for the next call with blocks of that size. With ``bufsize``, numpy's buffer size is set to it
-    for blocks of at least that many rows (ufuncs that widen their operands buffer them, up to
-    the buffer size in elements each: smaller buffers keep those copies small beside a large
-    block's scratch). The kernels run under numpy's default error handling, or with every
+    the argument. Blocks have at most ``block`` rows; the scratch is kept on the thread for
+    the next call with blocks of that size. With ``bufsize``, numpy's buffer size is set to
+    it for blocks of at least that many rows (ufuncs that widen their operands buffer them,
+    up to the buffer size in elements each: smaller buffers keep those copies small beside a
+    large block's scratch). The kernels run under numpy's default error handling, or with every
     floating-point error ignored if ``quiet``.
     """
     lead = x.shape[: x.ndim - trailing]
