@@ -209,11 +209,21 @@ def test_a_deck_reads_on_a_390_px_phone(
         # size of the site's own body text on a phone.
         sizes = page.evaluate(
             """() => [...document.querySelectorAll('.reveal .slides section p, '
-                + '.reveal .slides section li')]
+                + '.reveal .slides section li')].filter((e) => !e.closest('.deck-live'))
                 .map((e) => parseFloat(getComputedStyle(e).fontSize) * Reveal.getScale())"""
         )
         assert sizes
         assert min(sizes) >= 16, sizes
+        # An interactive figure's text is the body text's size, as on the page, and its
+        # stylesheet's smaller parts (the notes, 0.85 of it; the key, 0.9) in proportion.
+        live = page.evaluate(
+            """() => [...document.querySelectorAll('.reveal .deck-live')].map((f) =>
+                [f, ...f.querySelectorAll('p, li, label, dd')].map((e) =>
+                    parseFloat(getComputedStyle(e).fontSize) * Reveal.getScale()))"""
+        )
+        for figure in live:
+            assert figure[0] >= 16, figure
+            assert min(figure) >= 0.85 * 16, figure
         # Every equation fits the slide's width; only one that would be shrunk below half
         # its size scrolls sideways inside it instead.
         overflow = page.evaluate(

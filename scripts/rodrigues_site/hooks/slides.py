@@ -81,6 +81,18 @@ PARAGRAPH_RE = re.compile(r"<p>(.*?)</p>", re.DOTALL)
 FIGURE_RE = re.compile(r'<figure\b[^>]*\bid="(fig-[^"]+)"[^>]*>(.*?)</figure>', re.DOTALL)
 FIGURE_NUMBER_RE = re.compile(r'<span class="figure-number">Figure ([^:<]+):')
 IMG_RE = re.compile(r"<img\b[^>]*>")
+#: An interactive figure as the page renders it: its opening tag's attributes and its body.
+INTERACTIVE_RE = re.compile(
+    r'<figure\b([^>]*\bdata-interactive="[^"]+"[^>]*)>(.*?)</figure>', re.DOTALL
+)
+#: The caption the page prints for an interactive figure (the live one follows it).
+STATIC_CAPTION_RE = re.compile(
+    r'<span class="ix-caption-static">(.*?)</span><span class="ix-caption-live">', re.DOTALL
+)
+FIGREF_RE = re.compile(r'<a class="figref" href="([^"]*)"')
+#: The page's scripts of its interactive figures (however the page loads them).
+SCRIPT_RE = re.compile(r'<script\b[^>]*\bsrc="([^"]*javascripts/interactive/[^"]*)"')
+STYLE_RE = re.compile(r'<link\b[^>]*\bhref="([^"]*stylesheets/interactive[^"]*\.css)"')
 ATTR_RE = re.compile(r'([\w-]+)="([^"]*)"')
 HREF_RE = re.compile(r'href="([^"]*)"')
 #: The chapter's objectives as the page renders them (math typeset), in page order.
@@ -161,10 +173,22 @@ class Figure:
 
 
 @dataclass
+class Interactive:
+    """An interactive figure of a page, and what its page prints in its place."""
+
+    anchor: str
+    number: str
+    kind: str  # its data-interactive: which script draws it
+    caption: str  # the caption the page prints, its links made to work from slides/
+    statics: list[tuple[str, str]]  # the static figures that caption names: (page URL, id)
+
+
+@dataclass
 class Section:
     equations: list[tuple[str, str, str]]  # (anchor, number, HTML without the page's tools)
     notes: str
-    figures: list[Figure] = field(default_factory=list)
+    #: Its marked figures, static and interactive, in page order.
+    figures: list[Figure | Interactive] = field(default_factory=list)
 
 
 @dataclass
@@ -175,6 +199,13 @@ class State:
     marked: dict[str, list[str]] = field(default_factory=dict)
     #: For each chapter, its objectives' HTML as its page shows them.
     objectives: dict[str, list[str]] = field(default_factory=dict)
+    #: Every static figure of the site, by (page URL, id): an interactive figure's slide
+    #: prints the ones its caption names.
+    statics: dict[tuple[str, str], Figure] = field(default_factory=dict)
+    #: For each page, the scripts and stylesheets (from the site's root) it loads for its
+    #: interactive figures.
+    scripts: dict[str, list[str]] = field(default_factory=dict)
+    styles: dict[str, list[str]] = field(default_factory=dict)
 
 
 STATE = State()
@@ -185,6 +216,9 @@ def on_files(files: Files, config: Any) -> Files:
     STATE.urls.clear()
     STATE.marked.clear()
     STATE.objectives.clear()
+    STATE.statics.clear()
+    STATE.scripts.clear()
+    STATE.styles.clear()
     for uri, name in ASSETS.items():
         path = REVEAL_DIST / name
         if not path.is_file():
@@ -230,6 +264,36 @@ def _figures(body: str) -> list[Figure]:
                 alt = attrs.get("alt", "")
                 out.append(Figure(match.group(1), number.group(1).strip(), alt, light, dark))
                 break
+    return out
+
+
+def _target(href: str, page_url: str) -> tuple[str, str]:
+    """A link of page ``page_url`` as (page URL from the site's root, fragment)."""
+    path, _, fragment = href.partition("#")
+    if not path:
+        return page_url, fragment
+    return posixpath.normpath(posixpath.join(posixpath.dirname(page_url), path)), fragment
+
+
+def _interactives(body: str, page_url: str) -> list[Interactive]:
+    """The section's interactive figures, each with the caption and figures its page prints."""
+    out: list[Interactive] = []
+    for match in INTERACTIVE_RE.finditer(body):
+        attrs = dict(ATTR_RE.findall(match.group(1)))
+        number = FIGURE_NUMBER_RE.search(match.group(2))
+        caption = STATIC_CAPTION_RE.search(match.group(2))
+        if "id" not in attrs or number is None or caption is None:
+            continue
+        statics = [_target(href, page_url) for href in FIGREF_RE.findall(caption.group(1))]
+        out.append(
+            Interactive(
+                attrs["id"],
+                number.group(1).strip(),
+                attrs["data-interactive"],
+                _relink(caption.group(1), page_url),
+                list(dict.fromkeys(statics)),
+            )
+        )
     return out
 
 
@@ -292,6 +356,8 @@ def decks_line(uri: str, page_url: str) -> str:
 @event_priority(0)
 def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> str:
     uri = page.file.src_uri
+    for figure in _figures(html_text):
+        STATE.statics[(page.url, figure.anchor)] = figure
     if uri not in _taught():
         return html_text
     STATE.urls[uri] = page.url
@@ -306,10 +372,12 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
             for anchor, _, number, tex in chosen
         ]
         figures = [f for f in _figures(body) if f.anchor in marked]
-        shown |= {label for _, label, _, _ in chosen} | {f.anchor for f in figures}
+        live = [f for f in _interactives(body, page.url) if f.anchor in marked]
+        shown |= {label for _, label, _, _ in chosen} | {f.anchor for f in figures + live}
         first = PARAGRAPH_RE.search(body)
         notes = _relink(first.group(1), page.url) if first else ""
-        STATE.sections[(uri, head.group(1))] = Section(equations, notes, figures)
+        ordered = sorted([*figures, *live], key=lambda f: marked.index(f.anchor))
+        STATE.sections[(uri, head.group(1))] = Section(equations, notes, ordered)
     gives = GIVES_RE.search(html_text)
     if gives:
         STATE.objectives[uri] = [
@@ -319,7 +387,7 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
         if item not in shown:
             log.warning(
                 "docs/%s: %s marks %s, which the page shows in no section (or, for a figure, "
-                "without a static SVG)",
+                "neither with a static SVG nor as an interactive figure with its printed caption)",
                 uri,
                 MARKER,
                 item,
@@ -355,6 +423,38 @@ def _objectives(uri: str) -> list[str]:
     return rendered if len(rendered) == len(texts) else [html.escape(t) for t in texts]
 
 
+def _picture(figure: Figure) -> str:
+    dark = f'<source srcset="../{figure.dark}" media="(prefers-color-scheme: dark)">'
+    return f'<picture>{dark}<img src="../{figure.light}" alt="{figure.alt}"></picture>'
+
+
+def _live(figure: Interactive, url: str) -> str:
+    """An interactive figure's slide: the figure that its page's scripts draw (they find it
+    as on the page, by its data-interactive), and for print and PDF, instead of it, the static
+    figures and the caption the page prints."""
+    link = (
+        f'<a class="slide-figref" href="../{url}#{figure.anchor}">'
+        f"Figure {figure.number} on the page</a>"
+    )
+    # data-prevent-swipe: a drag on the drawing or a slider turns the figure, not the slide.
+    live = (
+        f'<div class="md-typeset deck-live" data-prevent-swipe>'
+        f'<figure class="interactive-figure" id="{figure.anchor}" '
+        f'data-interactive="{figure.kind}" data-number="{figure.number}">'
+        f"<figcaption>{link}</figcaption></figure></div>"
+    )
+    pictures = "".join(
+        _picture(STATE.statics[target]) for target in figure.statics if target in STATE.statics
+    )
+    static = (
+        f'<figure class="deck-static" data-number="{figure.number}">'
+        f'<div class="deck-static-figures">{pictures}</div>'
+        f"<figcaption>{figure.caption} (Figure {figure.number} on the page, "
+        f'<a href="../{url}#{figure.anchor}">interactive there</a>.)</figcaption></figure>'
+    )
+    return live + static
+
+
 def deck(plan: dict[str, Any], index: int) -> str:
     """The HTML of one lecture's deck."""
     lectures = plan.get("lectures") or []
@@ -362,6 +462,9 @@ def deck(plan: dict[str, Any], index: int) -> str:
     title = f"Lecture {index}: {html.escape(str(lecture['title']))}"
     taught: list[str] = []
     slides: list[str] = []
+    # The interactive figures' scripts and stylesheets, as their pages load them.
+    scripts: list[str] = []
+    styles: list[str] = []
     for part in lecture.get("parts") or []:
         if "page" not in part:
             continue
@@ -394,8 +497,13 @@ def deck(plan: dict[str, Any], index: int) -> str:
             )
             slides.append(_slide(f"<small>{name}</small><br>{head}", body, section.notes))
         for figure in section.figures:
-            dark = f'<source srcset="../{figure.dark}" media="(prefers-color-scheme: dark)">'
-            picture = f'<picture>{dark}<img src="../{figure.light}" alt="{figure.alt}"></picture>'
+            if isinstance(figure, Interactive):
+                body = _live(figure, url)
+                slides.append(_slide(f"<small>{name}</small><br>{head}", body, section.notes))
+                scripts += [s for s in STATE.scripts.get(uri, []) if s not in scripts]
+                styles += [s for s in STATE.styles.get(uri, []) if s not in styles]
+                continue
+            picture = _picture(figure)
             caption = (
                 f'<figcaption><a class="slide-figref" href="../{url}#{figure.anchor}">'
                 f"Figure {figure.number} on the page</a></figcaption>"
@@ -429,7 +537,14 @@ def deck(plan: dict[str, Any], index: int) -> str:
         + after,
     )
     body = "".join([opening, goals, *slides, work, closing])
-    return TEMPLATE.format(title=title, name=deck_title(plan, index), slides=body, katex=KATEX_CSS)
+    return TEMPLATE.format(
+        title=title,
+        name=deck_title(plan, index),
+        slides=body,
+        katex=KATEX_CSS,
+        styles="".join(f'<link rel="stylesheet" href="../{html.escape(u)}">\n' for u in styles),
+        scripts="".join(f'<script src="../{html.escape(u)}"></script>\n' for u in scripts),
+    )
 
 
 TEMPLATE = """<!DOCTYPE html>
@@ -444,6 +559,7 @@ TEMPLATE = """<!DOCTYPE html>
 <link rel="stylesheet" href="../assets/reveal/theme/white.css" media="(prefers-color-scheme: light)">
 <link rel="stylesheet" href="../assets/reveal/theme/black.css" media="(prefers-color-scheme: dark)">
 <link rel="stylesheet" href="../{katex}">
+{styles}
 <style>
 .reveal h2 {{ font-size: 1.3em; text-transform: none; }}
 .reveal h2 small {{ font-size: 0.6em; opacity: 0.75; }}
@@ -465,6 +581,71 @@ TEMPLATE = """<!DOCTYPE html>
 .deck-narrow .reveal .slide-equation {{ font-size: 0.9em; }}
 .deck-narrow .reveal .katex-display {{ overflow-x: auto; overflow-y: hidden; padding: 0.1em 0; }}
 .deck-narrow .reveal .deck-figure img {{ max-width: 100%; max-height: 600px; }}
+/* The interactive figures: the site's own stylesheet, reading the theme's colours under the
+   names it reads on the site (Material's, which a deck does not load). */
+.reveal {{
+  --md-default-bg-color: var(--r-background-color);
+  --md-default-fg-color: var(--r-main-color);
+  --md-default-fg-color--light: color-mix(in srgb, var(--r-main-color) 54%, transparent);
+  --md-default-fg-color--lighter: color-mix(in srgb, var(--r-main-color) 32%, transparent);
+  --md-default-fg-color--lightest: color-mix(in srgb, var(--r-main-color) 7%, transparent);
+  --md-accent-fg-color: var(--r-link-color);
+  --md-text-font-family: var(--r-main-font);
+}}
+.reveal .deck-live {{ font-size: 0.42em; line-height: 1.35; text-align: left; }}
+.reveal .deck-live figure {{ margin: 0; }}
+.reveal .deck-live figcaption {{ text-align: left; }}
+/* Wide, the drawings at the left; the controls, readout, key and link beside them. */
+.reveal .deck-live .ix-body {{
+  display: grid; grid-template-columns: minmax(0, 1fr) 25em; column-gap: 1.2em;
+  align-items: start;
+}}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-panels {{
+  grid-column: 1; grid-row: 1 / span 4; flex-wrap: nowrap;
+}}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-body > * {{ grid-column: 2; }}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-body > .ix-panels {{ grid-column: 1; }}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-controls {{
+  order: 2; position: static; border: 0; padding: 0;
+}}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-readout {{
+  order: 3; grid-template-columns: 1fr; margin: 0;
+}}
+.reveal .deck-live [data-interactive="partial-sums"] .ix-key {{ order: 4; justify-content: start; }}
+.reveal .deck-live [data-interactive="geometry"] .ix-body {{
+  grid-template-columns: minmax(0, 1fr) 36em;
+  grid-template-areas: "view controls" "view key" "view link";
+  grid-template-rows: auto auto 1fr;
+}}
+.reveal .deck-live [data-interactive="geometry"] .ix-key {{ justify-content: start; }}
+.reveal .deck-live [data-interactive="geometry"] .ix-view {{ position: static; }}
+.reveal .deck-live [data-interactive="geometry"] .ix-controls {{
+  grid-template-columns: 1fr 1fr; gap: 0.3em 0.6em;
+}}
+.reveal .deck-live [data-interactive="geometry"] .ix-readout {{ font-size: 0.9em; }}
+.reveal .deck-live .ix-svg.ix-geometry {{ max-height: 400px; }}
+.reveal .deck-live .ix-link {{ margin: 0.2em 0; }}
+/* A phone held upright: one column, as on the page, scrolled inside the slide where it is
+   taller than the slide. */
+.deck-narrow .reveal .deck-live {{ font-size: 0.7em; max-height: 560px; overflow-y: auto; }}
+.deck-narrow .reveal .deck-live .ix-body {{ display: flex; }}
+.deck-narrow .reveal .deck-live [data-interactive] .ix-panels {{ flex-wrap: wrap; }}
+.deck-narrow .reveal .deck-live [data-interactive="geometry"] .ix-controls {{
+  grid-template-columns: 1fr;
+}}
+.deck-narrow .reveal .deck-live .ix-svg.ix-geometry {{ max-height: 300px; }}
+/* In print and in the PDF, what the page prints stands for the figure: the static figures
+   its caption names, and that caption. */
+.reveal .deck-static {{ display: none; margin: 0; }}
+.reveal .deck-static-figures {{ display: flex; gap: 0.5em; justify-content: center; }}
+.reveal .deck-static-figures img {{ max-height: 420px; max-width: 100%; margin: 0; }}
+.reveal .deck-static figcaption {{ font-size: 0.45em; text-align: left; padding: 0 1em; }}
+.deck-print .reveal .deck-live {{ display: none; }}
+.deck-print .reveal .deck-static {{ display: block; }}
+@media print {{
+  .reveal .deck-live {{ display: none; }}
+  .reveal .deck-static {{ display: block; }}
+}}
 </style>
 </head>
 <body>
@@ -478,8 +659,27 @@ TEMPLATE = """<!DOCTYPE html>
 // slide. A phone held upright gets narrow, tall slides in the scroll view: the 16:9 slide
 // would be scaled to a third of its size there, too small to read.
 const print = /print-pdf/i.test(window.location.search);
-const narrow = !print && window.matchMedia("(max-width: 600px) and (orientation: portrait)").matches;
-document.documentElement.classList.toggle("deck-narrow", narrow);
+document.documentElement.classList.toggle("deck-print", print);
+// Turning the phone re-lays the deck out at once (no reload): reveal.js's scroll view comes
+// on when the presentation is narrower than scrollActivationWidth, and goes when it is not.
+const upright = window.matchMedia("(max-width: 600px) and (orientation: portrait)");
+function layoutFor(narrow) {{
+  document.documentElement.classList.toggle("deck-narrow", narrow);
+  return {{
+    width: narrow ? 480 : 1280,
+    height: narrow ? 800 : 720,
+    center: !narrow,
+    scrollActivationWidth: narrow ? Infinity : 435,  // 435: reveal.js's own default
+  }};
+}}
+const narrow = !print && upright.matches;
+// The interactive figures' colours follow the reader's palette, as on the site's pages.
+const darkScheme = window.matchMedia("(prefers-color-scheme: dark)");
+function palette() {{
+  document.body.setAttribute("data-md-color-scheme", darkScheme.matches ? "slate" : "default");
+}}
+palette();
+darkScheme.addEventListener("change", palette);
 // An equation wider than its slide, or so wide that its centred formula runs into its
 // number at the right, is shrunk to fit, to half its size at most (beyond, a phone scrolls it
 // sideways). Overflow is measured in the slide's own pixels, the formula beside its number as
@@ -508,12 +708,9 @@ function fitEquations() {{
   }}
 }}
 Reveal.initialize({{
+  ...layoutFor(narrow),
   hash: true,
-  width: narrow ? 480 : 1280,
-  height: narrow ? 800 : 720,
   margin: print ? 0 : 0.04,
-  view: narrow ? "scroll" : null,
-  center: !narrow,
   scrollLayout: "compact",
   pdfMaxPagesPerSlide: 1,
   pdfSeparateFragments: false,
@@ -527,13 +724,68 @@ Reveal.on("pdf-ready", () => {{
   fitEquations();
   document.documentElement.dataset.deckPrint = "ready";
 }});
+upright.addEventListener("change", () => {{
+  if (print) return;
+  // Leaving the scroll view, reveal.js puts back the slides' HTML as it was when the view
+  // began: the interactive figures would come back without their scripts' listeners, so
+  // the live ones are put back in place of those copies.
+  const live = [...document.querySelectorAll(".reveal .deck-live")];
+  Reveal.configure(layoutFor(upright.matches));
+  document.querySelectorAll(".reveal .deck-live").forEach((copy, i) => {{
+    if (live[i] && copy !== live[i]) copy.replaceWith(live[i]);
+  }});
+  // Fitted again from their full size: the other layout has room for other sizes.
+  for (const display of document.querySelectorAll(".reveal .katex-display")) {{
+    display.style.fontSize = "";
+  }}
+  fitEquations();
+}});
 </script>
+{scripts}
 </body>
 </html>
 """
 
 
+def on_post_page(output: str, page: Page, config: Any) -> str:
+    """Note the scripts a page with an interactive figure loads for it, from the site's root:
+    a deck loads the same files, the same way, for the same figure."""
+    if 'data-interactive="' in output:
+        STATE.scripts[page.file.src_uri] = [
+            _target(src, page.url)[0] for src in SCRIPT_RE.findall(output)
+        ]
+        STATE.styles[page.file.src_uri] = [
+            _target(href, page.url)[0] for href in STYLE_RE.findall(output)
+        ]
+    return output
+
+
+def _check_interactives() -> None:
+    """Warn (so that --strict fails) where a deck could not show an interactive figure whole."""
+    for (uri, _), section in STATE.sections.items():
+        for figure in section.figures:
+            if not isinstance(figure, Interactive):
+                continue
+            if not STATE.scripts.get(uri):
+                log.warning(
+                    "docs/%s: %s is marked for slides, but the page loads no script from "
+                    "javascripts/interactive/ for a deck to load",
+                    uri,
+                    figure.anchor,
+                )
+            missing = [f"{u}#{i}" for u, i in figure.statics if (u, i) not in STATE.statics]
+            if not figure.statics or missing:
+                log.warning(
+                    "docs/%s: %s is marked for slides, but its printed caption names no static "
+                    "figure to print in its place (or one without its SVGs: %s)",
+                    uri,
+                    figure.anchor,
+                    ", ".join(missing) or "none named",
+                )
+
+
 def on_post_build(config: Any) -> None:
+    _check_interactives()
     site = Path(config["site_dir"])
     for plan in teaching.STATE.data.get("plans") or []:
         for index in range(1, len(plan.get("lectures") or []) + 1):
