@@ -13,6 +13,13 @@
   starts, every slide is counted, no request leaves the machine and no error is logged.
 * Several decks on a 390 px phone, both palettes: the scroll view, with text and equations
   at a size a phone can read (the 16:9 slide scaled to the phone's width was a third of it).
+* A marked interactive figure has a slide of its own in each deck that teaches its section,
+  loading the scripts its page loads, and, for print, the static figures its page's printed
+  caption names with that caption. In Chromium over file://, both palettes, an arrow key on
+  its angle slider changes the drawing and not the slide; the ``?print-pdf`` layout hides it
+  and shows the static figures, loaded, on one page.
+* Turning a phone from upright to landscape and back re-lays the deck out without a reload,
+  and the interactive figure still answers its controls after it.
 """
 
 from __future__ import annotations
@@ -238,5 +245,197 @@ def test_a_deck_reads_on_a_390_px_phone(
         if shots:
             name = Path(deck).stem
             page.screenshot(path=str(Path(shots) / f"deck-{name}-390-{palette}.png"))
+    finally:
+        context.close()
+
+
+def interactive_marks(site: Any) -> dict[str, list[tuple[str, str]]]:
+    """For each deck, the interactive figures its lecture's sections mark, in order:
+    (page, figure id), read from the pages' Markdown and their built HTML."""
+    out: dict[str, list[tuple[str, str]]] = {}
+    for plan in PLANS:
+        for index, lecture in enumerate(plan["lectures"], start=1):
+            found = []
+            for part in lecture["parts"]:
+                if "page" not in part:
+                    continue
+                page = part["page"].replace(".md", ".html")
+                ids = site.page(page).ids
+                for item in marked_by_section(part["page"])[" ".join(part["section"].split())]:
+                    if item in ids and "data-interactive" in ids[item].attrs:
+                        found.append((page, item))
+            out[f"slides/{plan['id']}-lecture-{index}.html"] = found
+    return out
+
+
+def test_interactive_figures_have_slides_with_their_scripts_and_print_counterparts(
+    site: Any,
+) -> None:
+    marks = interactive_marks(site)
+    kinds = set()
+    for deck, expected in marks.items():
+        root = site.page(deck).root
+        live = [f for box in root.find_all("div", "deck-live") for f in box.find_all("figure")]
+        assert [f.attrs["id"] for f in live] == [anchor for _, anchor in expected], deck
+        loaded = [
+            site.resolve(deck, s.attrs["src"])[0]
+            for s in root.find_all("script")
+            if "src" in s.attrs
+        ]
+        for figure, (page, anchor) in zip(live, expected, strict=True):
+            original = site.page(page).ids[anchor]
+            kinds.add(original.attrs["data-interactive"])
+            assert figure.attrs["data-interactive"] == original.attrs["data-interactive"]
+            # The deck loads what the page loads for its interactive figures, in its order.
+            wanted = [
+                site.resolve(page, s.attrs["src"])[0]
+                for s in site.page(page).root.find_all("script")
+                if "javascripts/interactive/" in s.attrs.get("src", "")
+            ]
+            assert wanted, page
+            assert [s for s in loaded if s in wanted] == wanted, (deck, loaded)
+            # In print: the static figures that the caption the page prints names.
+            slide = next(a for a in figure.ancestors() if a.tag == "section")
+            static = slide.find_all("figure", "deck-static")[0]
+            caption = original.find_all("span", "ix-caption-static")[0]
+            named = [site.resolve(page, a.attrs["href"]) for a in caption.find_all("a", "figref")]
+            images = []
+            for target, fragment in dict.fromkeys(named):
+                img = site.page(target).ids[fragment].find_all("img")[0]
+                images.append(site.resolve(target, img.attrs["data-src-light"])[0])
+            shown = [site.resolve(deck, i.attrs["src"])[0] for i in static.find_all("img")]
+            assert shown == images, (deck, anchor)
+            assert all(site.path.joinpath(image).is_file() for image in shown)
+            words = " ".join(caption.text().split())
+            assert words in " ".join(static.find_all("figcaption")[0].text().split())
+    assert kinds == {"partial-sums", "geometry"}, kinds
+    assert sum(len(found) for found in marks.values()) >= 4
+
+
+def drawing(page: Any) -> str:
+    return str(page.evaluate(
+        "[...document.querySelectorAll('.deck-live svg')].map((s) => s.innerHTML).join('')"
+    ))  # fmt: skip
+
+
+def drive_the_angle(page: Any) -> None:
+    """Press the right arrow on the figure's angle slider: the drawing changes, and the slide
+    does not (the key is the slider's, not reveal.js's)."""
+    before = drawing(page)
+    where = page.evaluate("JSON.stringify(Reveal.getIndices())")
+    angle = page.locator(".deck-live .ix-control", has_text="Angle").first
+    angle.locator("input[type=range]").focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function(
+        "(before) => [...document.querySelectorAll('.deck-live svg')]"
+        ".map((s) => s.innerHTML).join('') !== before",
+        arg=before,
+    )
+    assert drawing(page) != before
+    assert page.evaluate("JSON.stringify(Reveal.getIndices())") == where
+
+
+def show_the_interactive_slide(page: Any) -> None:
+    page.evaluate(
+        "() => { const s = document.querySelector('.deck-live').closest('section');"
+        " const i = Reveal.getIndices(s); Reveal.slide(i.h, i.v); }"
+    )
+    page.wait_for_function(
+        "document.querySelector('.deck-live').closest('section').classList.contains('present')"
+    )
+
+
+@pytest.mark.parametrize("palette", ["light", "dark"])
+@pytest.mark.parametrize("deck", ["slides/module-lecture-4.html", "slides/module-lecture-5.html"])
+def test_an_interactive_slide_is_driven_in_the_deck(
+    browser: Any, site_dir: Path, deck: str, palette: str
+) -> None:
+    context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=palette)
+    try:
+        page = context.new_page()
+        requests: list[str] = []
+        errors: list[str] = []
+        page.on("request", lambda r: requests.append(r.url))
+        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto((site_dir / deck).as_uri())
+        page.wait_for_function("window.Reveal && Reveal.isReady()")
+        page.wait_for_function("document.querySelector('.deck-live figure[data-ready]')")
+        show_the_interactive_slide(page)
+        assert page.locator(".deck-live .ix-body").is_visible()
+        assert not page.locator(".deck-static").is_visible()
+        # The figure's colours are its palette's (interactive.css's variables), as on the site.
+        ink = page.evaluate(
+            "getComputedStyle(document.querySelector('.deck-live figure'))"
+            ".getPropertyValue('--ix-ink').trim()"
+        )
+        assert ink == ("#ababab" if palette == "dark" else "#595959"), ink
+        drive_the_angle(page)
+        shots = os.environ.get("RODRIGUES_SCREENSHOTS")
+        if shots:
+            name = f"deck-{Path(deck).stem}-interactive-{palette}.png"
+            page.screenshot(path=str(Path(shots) / name))
+        assert [r for r in requests if not r.startswith("file:")] == []
+        assert errors == []
+    finally:
+        context.close()
+
+
+@pytest.mark.parametrize("deck", ["slides/module-lecture-4.html", "slides/module-lecture-5.html"])
+def test_the_pdf_layout_prints_the_static_counterpart(
+    browser: Any, site_dir: Path, deck: str
+) -> None:
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    try:
+        page = context.new_page()
+        page.emulate_media(media="print")
+        page.goto((site_dir / deck).as_uri() + "?print-pdf")
+        page.wait_for_function("document.documentElement.dataset.deckPrint === 'ready'")
+        assert page.evaluate(
+            "[...document.querySelectorAll('.deck-live')]"
+            ".every((e) => getComputedStyle(e).display === 'none')"
+        )
+        images = page.locator(".deck-static img")
+        assert images.count() >= 1
+        for i in range(images.count()):
+            image = images.nth(i)
+            image.scroll_into_view_if_needed()
+            assert image.is_visible()
+            assert image.evaluate("(e) => e.complete && e.naturalWidth > 0")
+        # The static slide keeps to its one 16:9 page.
+        assert page.evaluate(
+            "(() => { const s = document.querySelector('.deck-static').closest('.pdf-page');"
+            " return s.scrollHeight <= s.clientHeight + 1; })()"
+        )
+    finally:
+        context.close()
+
+
+def test_turning_a_phone_relays_the_deck_out_without_a_reload(
+    browser: Any, site_dir: Path
+) -> None:
+    context = browser.new_context(
+        viewport={"width": 390, "height": 844}, is_mobile=True, has_touch=True
+    )
+    try:
+        page = context.new_page()
+        page.goto((site_dir / "slides/module-lecture-5.html").as_uri())
+        page.wait_for_function("window.Reveal && Reveal.isReady()")
+        page.evaluate("window.sameDocument = true")  # gone if the deck reloads
+        assert page.evaluate("Reveal.isScrollView()")
+        assert page.evaluate("Reveal.getConfig().width") == 480
+        page.set_viewport_size({"width": 844, "height": 390})
+        page.wait_for_function("!Reveal.isScrollView()")
+        assert page.evaluate("Reveal.getConfig().width") == 1280
+        assert not page.evaluate("document.documentElement.classList.contains('deck-narrow')")
+        # The interactive figure, put back by reveal.js as it was, still answers its controls.
+        page.wait_for_function("document.querySelector('.deck-live figure[data-ready]')")
+        show_the_interactive_slide(page)
+        drive_the_angle(page)
+        page.set_viewport_size({"width": 390, "height": 844})
+        page.wait_for_function("Reveal.isScrollView()")
+        assert page.evaluate("Reveal.getConfig().width") == 480
+        assert page.evaluate("document.documentElement.classList.contains('deck-narrow')")
+        assert page.evaluate("window.sameDocument === true")
     finally:
         context.close()

@@ -5,12 +5,17 @@ hook), ``slides/PLAN-lecture-N.html`` holds a title slide (the lecture, its chap
 objectives), one slide per section taught with the section's marked equations as the page
 renders them (the same numbers, each linking back to its anchor on the page) and the
 section's opening paragraph as speaker notes, a slide for each of its marked figures (the SVG
-of the reader's palette), a slide of the exercises by number, and a last slide "Before next
-time". reveal.js comes from ``node_modules`` (the lock file's version) and is served with the
-site under ``assets/reveal/``: nothing is loaded from elsewhere, and a deck opens from the
-file system as well as from a server. The light and the dark theme follow the reader's system
-palette; a phone held upright gets a narrow slide instead of the 16:9 one scaled to a third;
-``?print-pdf`` lays the deck out as 1280 x 720 pages, one a slide (``print_pdf`` prints it).
+of the reader's palette) and for each of its marked interactive figures, a slide of the
+exercises by number, and a last slide "Before next time". An interactive figure's slide is
+drawn by the scripts its page loads for it (read from the built page, so that a deck loads
+them as the page does) with the site's stylesheet in the deck's palette; in print and in the
+deck's PDF, the static figures that the page's printed caption names, and that caption,
+stand for it. reveal.js comes from ``node_modules`` (the lock file's version) and is served
+with the site under ``assets/reveal/``: nothing is loaded from elsewhere, and a deck opens
+from the file system as well as from a server. The light and the dark theme follow the
+reader's system palette; a phone held upright gets a narrow slide instead of the 16:9 one
+scaled to a third, and turning it re-lays the deck out without a reload; ``?print-pdf`` lays
+the deck out as 1280 x 720 pages, one a slide (``print_pdf`` prints it).
 
 Which equations and figures become slides is written in the page: a line ``<!-- slide -->``
 right before a display ``$$`` (with its ``\label``) or a ``<figure id="fig-...">``. The hook
@@ -21,11 +26,14 @@ removes the line before Markdown sees it, so the page is built exactly as withou
 * ``on_page_content`` (after the math, figure and exercise hooks): the sections of each page
   that a lecture teaches are kept, with their marked equations and figures and their first
   paragraph; a line under the chapter's title links the decks of the lectures that teach it.
+* ``on_post_page``: the scripts and stylesheet a page loads for its interactive figures.
 * ``on_post_build``: the decks are written.
 
 Warnings (so that ``mkdocs build --strict`` fails): a reveal.js file missing from
 ``node_modules``, a section of a lecture that the page does not have, a malformed marker
-(its page, line and text named), a marked equation or figure that the page does not show.
+(its page, line and text named), a marked equation or figure that the page does not show,
+a marked interactive figure whose page loads no script for it or whose printed caption names
+no static figure.
 """
 
 from __future__ import annotations
@@ -376,7 +384,8 @@ def on_page_content(html_text: str, page: Page, config: Any, files: Files) -> st
         shown |= {label for _, label, _, _ in chosen} | {f.anchor for f in figures + live}
         first = PARAGRAPH_RE.search(body)
         notes = _relink(first.group(1), page.url) if first else ""
-        ordered = sorted([*figures, *live], key=lambda f: marked.index(f.anchor))
+        both: list[Figure | Interactive] = [*figures, *live]
+        ordered = sorted(both, key=lambda f: marked.index(f.anchor))
         STATE.sections[(uri, head.group(1))] = Section(equations, notes, ordered)
     gives = GIVES_RE.search(html_text)
     if gives:
