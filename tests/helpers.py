@@ -92,6 +92,32 @@ def deck_pages() -> list[str]:
     ]
 
 
+def hook_config(
+    hooks: Sequence[Path],
+    extensions: Sequence[str | Mapping[str, Any]] = (),
+    **settings: Any,
+) -> str:
+    """The ``mkdocs.yml`` (without its nav) of a throwaway project that tests ``hooks``.
+
+    Strict, without directory URLs, in MkDocs' own theme, with the Markdown extensions every
+    hook's page needs (attributes, tables, heading permalinks) and then ``extensions``;
+    ``settings`` are further top-level keys (``extra={...}``).
+    """
+    # Imported here: the library's tests import this module where only the library is installed.
+    import yaml
+
+    config = {
+        "site_name": "hook test",
+        "use_directory_urls": False,
+        "strict": True,
+        "theme": {"name": "mkdocs"},
+        "markdown_extensions": ["attr_list", "tables", {"toc": {"permalink": True}}, *extensions],
+        "hooks": [hook.as_posix() for hook in hooks],
+        **settings,
+    }
+    return str(yaml.safe_dump(config, sort_keys=False))
+
+
 @dataclass
 class Build:
     """What ``mkdocs build --strict`` of a throwaway project gave: exit status, log, site."""

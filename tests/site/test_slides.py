@@ -159,6 +159,20 @@ def test_each_chapter_taught_links_its_lectures_decks(site: Any) -> None:
     assert site.page("cite.html").article.find_all("p", "chapter-slides") == []
 
 
+def open_deck(context: Any, path: Path) -> tuple[Any, list[str], list[str]]:
+    """A deck opened from the file system once reveal.js is ready, with the list of every
+    request it makes and of the errors it logs."""
+    page = context.new_page()
+    requests: list[str] = []
+    errors: list[str] = []
+    page.on("request", lambda r: requests.append(r.url))
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(path.as_uri())
+    page.wait_for_function("window.Reveal && Reveal.isReady()")
+    return page, requests, errors
+
+
 @pytest.mark.parametrize("palette", ["light", "dark"])
 def test_a_deck_runs_offline_from_the_file_system(
     browser: Any, site_dir: Path, palette: str
@@ -166,14 +180,7 @@ def test_a_deck_runs_offline_from_the_file_system(
     deck = "slides/module-lecture-4.html"
     context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=palette)
     try:
-        page = context.new_page()
-        requests: list[str] = []
-        errors: list[str] = []
-        page.on("request", lambda r: requests.append(r.url))
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.goto((site_dir / deck).as_uri())
-        page.wait_for_function("window.Reveal && Reveal.isReady()")
+        page, requests, errors = open_deck(context, site_dir / deck)
         sections = len(site_dir.joinpath(deck).read_text("utf-8").split("<section>")) - 1
         assert page.evaluate("Reveal.getTotalSlides()") == sections
         background = page.evaluate(
@@ -352,14 +359,7 @@ def test_an_interactive_slide_is_driven_in_the_deck(
 ) -> None:
     context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=palette)
     try:
-        page = context.new_page()
-        requests: list[str] = []
-        errors: list[str] = []
-        page.on("request", lambda r: requests.append(r.url))
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.goto((site_dir / deck).as_uri())
-        page.wait_for_function("window.Reveal && Reveal.isReady()")
+        page, requests, errors = open_deck(context, site_dir / deck)
         page.wait_for_function("document.querySelector('.deck-live figure[data-ready]')")
         show_the_interactive_slide(page)
         assert page.locator(".deck-live .ix-body").is_visible()
