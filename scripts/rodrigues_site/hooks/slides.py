@@ -636,7 +636,9 @@ TEMPLATE = """<!DOCTYPE html>
 .reveal .deck-live .ix-link {{ margin: 0.2em 0; }}
 /* A phone held upright: one column, as on the page, scrolled inside the slide where it is
    taller than the slide. */
-.deck-narrow .reveal .deck-live {{ font-size: 0.7em; max-height: 560px; overflow-y: auto; }}
+.deck-narrow .reveal .deck-live {{
+  font-size: 0.7em; max-height: 560px; overflow-y: auto; box-sizing: border-box; padding: 0 0.5em;
+}}
 .deck-narrow .reveal .deck-live .ix-body {{ display: flex; }}
 .deck-narrow .reveal .deck-live [data-interactive] .ix-panels {{ flex-wrap: wrap; }}
 .deck-narrow .reveal .deck-live [data-interactive="geometry"] .ix-controls {{
