@@ -2,7 +2,8 @@
 
 Every deck of the plan is printed by ``rodrigues_site.print_pdf`` (reveal.js's print layout
 in Chromium): its pages are 16:9, there is one page per slide of the deck, and the text of
-the PDF carries every equation number the deck's slides show, in slide order.
+the PDF carries every equation number the deck's slides show, in slide order, and on an
+interactive figure's page the caption its page prints for it instead of its controls.
 
 Slow: every deck is printed, each in a Chromium tab of its own. A site built by ``make pdf``
 already holds the PDFs beside the decks; with ``RODRIGUES_SITE_DIR`` pointing at it, those are
@@ -81,3 +82,9 @@ def test_a_deck_pdf_is_16_by_9_one_page_a_slide_with_its_numbers(
         text = " ".join(pages[index].split())
         missing = [n for n in numbers if f"({n})" not in text]
         assert not missing, f"{deck}, page {index + 1}: no {missing} in {text[:200]!r}"
+        # An interactive figure's page is what the page prints for it: its static caption,
+        # not its controls.
+        for static in slide.find_all("figure", "deck-static"):
+            caption = " ".join(static.find_all("figcaption")[0].text().split())
+            assert caption[:60] in text, (deck, index + 1, caption[:60])
+            assert "Link to this view" not in text, (deck, index + 1)
