@@ -123,6 +123,10 @@ class Build:
         return (self.site / name).read_text(encoding="utf-8")
 
 
+#: The Markdown extensions every hook's page needs: attributes, tables, heading permalinks.
+BASE_EXTENSIONS: list[object] = ["attr_list", "tables", {"toc": {"permalink": True}}]
+
+
 def mkdocs_config(hooks: Sequence[Path], extensions: Sequence[object], **settings: object) -> str:
     """The ``mkdocs.yml`` of a throwaway project that uses ``hooks`` (hook files) and the
     Markdown ``extensions`` (names, or {name: options}), with ``settings`` added or replaced
