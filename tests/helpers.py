@@ -19,7 +19,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
 
 #: The executables of the environment running the tests (ruff, mypy, twine, mike, ...).
 BIN = Path(sys.executable).parent
@@ -40,6 +43,52 @@ DEEP_FACTOR = 50 if os.environ.get("HYPOTHESIS_PROFILE") == "deep" else 1
 def examples(n: int) -> int:
     """A test's own hypothesis example count, scaled like the profile's under the deep run."""
     return n * DEEP_FACTOR
+
+
+def float_vectors(
+    bound: float, max_dims: int, max_side: int
+) -> tuple[st.SearchStrategy[np.ndarray], st.SearchStrategy[np.ndarray]]:
+    """Hypothesis strategies of float64 3-vectors with components in [-bound, bound]: one
+    vector, and batches of shape (..., 3) with up to ``max_dims`` leading axes of up to
+    ``max_side`` each."""
+    components = st.floats(-bound, bound, allow_nan=False, allow_infinity=False)
+    batch_shapes = hnp.array_shapes(min_dims=1, max_dims=max_dims, max_side=max_side)
+    return (
+        hnp.arrays(np.float64, (3,), elements=components),
+        hnp.arrays(np.float64, batch_shapes.map(lambda s: (*s, 3)), elements=components),
+    )
+
+
+def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
+    """n directions, uniform on the sphere (normalised Gaussian vectors)."""
+    d = rng.normal(size=(n, 3))
+    return d / np.linalg.norm(d, axis=1)[:, None]
+
+
+def angle_regimes(
+    rng: np.random.Generator,
+    n: int,
+    *,
+    zeros: int = 0,
+    near_pi_exponents: tuple[float, float] = (-16.0, -12.0),
+) -> dict[str, np.ndarray]:
+    """Rotation vectors in each regime of the angle, n of each on random directions: tiny,
+    small and moderate angles, pi less 10^e for e in ``near_pi_exponents``, the float
+    nearest pi, beyond pi and large; first ``zeros`` zero vectors where asked. The draws
+    come in that order, so a caller keeping the first regimes keeps their values."""
+    u = unit_vectors(rng, n)
+    low, high = near_pi_exponents
+    zero = {"zero": np.zeros((zeros, 3))} if zeros else {}
+    return {
+        **zero,
+        "tiny": u * 10.0 ** rng.uniform(-300, -12, n)[:, None],
+        "small": u * 10.0 ** rng.uniform(-12, -3, n)[:, None],
+        "moderate": u * rng.uniform(1e-3, 3.0, n)[:, None],
+        "near-pi": u * (np.pi - 10.0 ** rng.uniform(low, high, n))[:, None],
+        "pi": u * np.pi,
+        "beyond-pi": u * rng.uniform(np.pi, 10.0, n)[:, None],
+        "large": u * 10.0 ** rng.uniform(1, 6, n)[:, None],
+    }
 
 
 def tool(name: str) -> str:

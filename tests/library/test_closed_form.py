@@ -9,44 +9,20 @@ import numpy as np
 import pytest
 import scipy.linalg
 from hypothesis import example, given
-from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 from scipy.spatial.transform import Rotation
 
+from helpers import angle_regimes, float_vectors, unit_vectors
 from rodrigues import exp, hat, rotate
 from rodrigues.reference import exp_reference
 
 EPS = float(np.finfo(np.float64).eps)
 
-components = st.floats(-20.0, 20.0, allow_nan=False, allow_infinity=False)
-vectors = hnp.arrays(np.float64, (3,), elements=components)
-batches = hnp.arrays(
-    np.float64,
-    hnp.array_shapes(min_dims=1, max_dims=2, max_side=5).map(lambda s: (*s, 3)),
-    elements=components,
-)
-
-
-def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
-    d = rng.normal(size=(n, 3))
-    return d / np.linalg.norm(d, axis=1)[:, None]
+vectors, batches = float_vectors(20.0, max_dims=2, max_side=5)
 
 
 def regimes() -> dict[str, np.ndarray]:
     """Rotation vectors in every regime of the issue, 60 of each (seeded)."""
-    rng = np.random.default_rng(20261214)
-    n = 60
-    u = unit_vectors(rng, n)
-    return {
-        "zero": np.zeros((4, 3)),
-        "tiny": u * 10.0 ** rng.uniform(-300, -12, n)[:, None],
-        "small": u * 10.0 ** rng.uniform(-12, -3, n)[:, None],
-        "moderate": u * rng.uniform(1e-3, 3.0, n)[:, None],
-        "near-pi": u * (np.pi - 10.0 ** rng.uniform(-16, -12, n))[:, None],
-        "pi": u * np.pi,
-        "beyond-pi": u * rng.uniform(np.pi, 10.0, n)[:, None],
-        "large": u * 10.0 ** rng.uniform(1, 6, n)[:, None],
-    }
+    return angle_regimes(np.random.default_rng(20261214), 60, zeros=4)
 
 
 def exp_error_eps(r: np.ndarray, w: np.ndarray) -> np.ndarray:

@@ -9,20 +9,13 @@ import mpmath
 import numpy as np
 import pytest
 from hypothesis import given
-from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 
+from helpers import float_vectors
 from rodrigues import axis_angle, hat, power_coefficients, vee
 
 EPS = float(np.finfo(np.float64).eps)
 
-finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
-vectors = hnp.arrays(np.float64, (3,), elements=finite)
-batches = hnp.arrays(
-    np.float64,
-    hnp.array_shapes(min_dims=1, max_dims=3, max_side=4).map(lambda s: (*s, 3)),
-    elements=finite,
-)
+vectors, batches = float_vectors(1e6, max_dims=3, max_side=4)
 
 
 def test_hat_is_the_definition() -> None:

@@ -13,33 +13,19 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 from scipy.spatial.transform import Rotation
 
+from helpers import angle_regimes, float_vectors, unit_vectors
 from rodrigues import exp, hat, log, project_to_rotation
 from rodrigues.reference import exp_reference, log_reference
 
 EPS = float(np.finfo(np.float64).eps)
 
-components = st.floats(-2.0, 2.0, allow_nan=False, allow_infinity=False)
-vectors = hnp.arrays(np.float64, (3,), elements=components)
-
-
-def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
-    d = rng.normal(size=(n, 3))
-    return d / np.linalg.norm(d, axis=1)[:, None]
+vectors = float_vectors(2.0, max_dims=1, max_side=1)[0]
 
 
 def regimes() -> dict[str, np.ndarray]:
     """Rotation vectors (|omega| <= pi) in every regime of the issue, 60 of each (seeded)."""
-    rng = np.random.default_rng(20261215)
-    n = 60
-    u = unit_vectors(rng, n)
-    return {
-        "zero": np.zeros((2, 3)),
-        "tiny": u * 10.0 ** rng.uniform(-300, -12, n)[:, None],
-        "small": u * 10.0 ** rng.uniform(-12, -3, n)[:, None],
-        "moderate": u * rng.uniform(1e-3, 3.0, n)[:, None],
-        "near-pi": u * (np.pi - 10.0 ** rng.uniform(-16, -12, n))[:, None],
-        "pi": u * np.pi,
-    }
+    regimes = angle_regimes(np.random.default_rng(20261215), 60, zeros=2)
+    return {name: w for name, w in regimes.items() if name not in ("beyond-pi", "large")}
 
 
 # The issue's target is 1.0 eps everywhere. log evaluates in numpy's longdouble: with the x87

@@ -12,6 +12,7 @@ import mpmath
 import numpy as np
 import pytest
 
+from helpers import angle_regimes
 from rodrigues.reference import (
     LONG_DOUBLE_ERROR_UNITS,
     LONG_DOUBLE_IS_EXTENDED,
@@ -32,21 +33,11 @@ needs_long_double = pytest.mark.skipif(
 
 def classes() -> dict[str, np.ndarray]:
     """N rotation vectors per angle class of the benchmark (rodrigues_site.bench.samples)."""
-    rng = np.random.default_rng(23)
-    d = rng.normal(size=(N, 3))
-    u = d / np.linalg.norm(d, axis=1)[:, None]
-    return {
-        "tiny": u * 10.0 ** rng.uniform(-300, -12, N)[:, None],
-        "small": u * 10.0 ** rng.uniform(-12, -3, N)[:, None],
-        "moderate": u * rng.uniform(1e-3, 3.0, N)[:, None],
-        "near-pi": u * (np.pi - 10.0 ** rng.uniform(-16, -3, N))[:, None],
-        "float nearest pi": u * np.pi,
-        "beyond-pi": u * rng.uniform(np.pi, 10.0, N)[:, None],
-        "huge": u * 10.0 ** rng.uniform(1, 6, N)[:, None],
-    }
+    # "pi" is the float nearest pi; "large" the huge norms
+    return angle_regimes(np.random.default_rng(23), N, near_pi_exponents=(-16.0, -3.0))
 
 
-BEYOND = ("beyond-pi", "huge")
+BEYOND = ("beyond-pi", "large")
 
 
 def exact(x: np.ndarray) -> np.ndarray:
