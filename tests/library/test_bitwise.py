@@ -8,6 +8,8 @@ mixed in, to the result of the single call, bit for bit (signed zeros included).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pytest
 
@@ -45,6 +47,18 @@ def mixed_vectors(n: int, seed: int) -> np.ndarray:
     return np.array([kinds[i % len(kinds)](i) for i in range(n)])
 
 
+def assert_rows_are_single_calls(
+    function: Callable[[np.ndarray], np.ndarray], x: np.ndarray
+) -> None:
+    """Each row of function(x) has the bits of function(x[i]) alone; and a batch with a
+    leading shape, and a slice starting elsewhere, give the same rows."""
+    batched = function(x)
+    for i in range(len(x)):
+        assert same_bits(function(x[i]), batched[i]), (i, x[i])
+    assert same_bits(function(x[None]), batched[None])
+    assert same_bits(function(x[1:]), batched[1:])
+
+
 def sizes(block: int) -> list[int]:
     return [1, 2, 7, block + 1]
 
@@ -52,12 +66,7 @@ def sizes(block: int) -> list[int]:
 @pytest.mark.parametrize("n", sizes(closed_form._BLOCK))
 def test_exp_rows_are_single_calls(n: int) -> None:
     w = mixed_vectors(n, seed=n)
-    batched = exp(w)
-    for i in range(n):
-        assert same_bits(exp(w[i]), batched[i]), (i, w[i])
-    # and a batch with leading shape, and a slice starting elsewhere, give the same rows
-    assert same_bits(exp(w[None]), batched[None])
-    assert same_bits(exp(w[1:]), batched[1:])
+    assert_rows_are_single_calls(exp, w)
 
 
 def mixed_rotations(n: int, seed: int) -> np.ndarray:
@@ -79,11 +88,7 @@ def mixed_rotations(n: int, seed: int) -> np.ndarray:
 @pytest.mark.parametrize("n", [*sizes(inverse._BLOCK), inverse._DENSE + 1])
 def test_log_rows_are_single_calls(n: int) -> None:
     r = mixed_rotations(n, seed=n)
-    batched = log(r)
-    for i in range(n):
-        assert same_bits(log(r[i]), batched[i]), (i, r[i])
-    assert same_bits(log(r[None]), batched[None])
-    assert same_bits(log(r[1:]), batched[1:])
+    assert_rows_are_single_calls(log, r)
 
 
 def test_the_mixes_reach_every_branch() -> None:

@@ -674,22 +674,43 @@ def refuse_series_only_on_overflow(name: str, phi: Any, terms: Any, result: Refu
     )
 
 
-@SETTINGS
-@given(
-    st.sampled_from([rodrigues.sin_series, rodrigues.one_minus_cos_series]),
-    anything(()),
-    TERMS,
-)
-def test_scalar_series(function: Callable[..., Any], phi: Any, terms: Any) -> None:
+def series_accepted(
+    function: Callable[..., Any], phi: Any, terms: Any
+) -> tuple[Any, np.ndarray[Any, Any]] | None:
+    """function(phi, terms)'s result and phi as an array where it answered, after checking
+    it was given valid input; None where it refused, after checking the refusal was an
+    overflow it may raise."""
+    name = function.__name__
     result = call(function, phi, terms, names=("phi", "terms"))
-    arr = as_array(phi)
     if isinstance(result, Refused):
-        refuse_series_only_on_overflow(function.__name__, phi, terms, result)
-        return
-    assert arr is not None, f"{function.__name__} took {phi!r}"
-    assert np.isfinite(arr).all(), f"{function.__name__} took {phi!r}"
-    assert valid_terms(terms), f"{function.__name__} took terms={terms!r}"
+        refuse_series_only_on_overflow(name, phi, terms, result)
+        return None
+    assert valid_terms(terms), f"{name} took terms={terms!r}"
+    arr = as_array(phi)
+    assert arr is not None, f"{name} took {phi!r}"
+    assert np.isfinite(arr).all(), f"{name} took {phi!r}"
+    return result, arr
+
+
+def series_given(*functions: Callable[..., Any]) -> Callable[[Callable[..., None]], Any]:
+    """The robustness settings, given one of ``functions``, any scalar input and any terms."""
+    return lambda test: SETTINGS(given(st.sampled_from(functions), anything(()), TERMS)(test))
+
+
+def euler_sum(phi: float, terms: int) -> tuple[complex, float]:
+    """The first ``terms`` terms of exp(i phi) summed, and the sum of their magnitudes."""
+    want = sum((1j * phi) ** k / math.factorial(k) for k in range(terms))
+    size = sum(abs(phi) ** k / math.factorial(k) for k in range(terms))
+    return complex(want), float(size)
+
+
+@series_given(rodrigues.sin_series, rodrigues.one_minus_cos_series)
+def test_scalar_series(function: Callable[..., Any], phi: Any, terms: Any) -> None:
     parity = 1 if function is rodrigues.sin_series else 0
+    accepted = series_accepted(function, phi, terms)
+    if accepted is None:
+        return
+    result, arr = accepted
     eps = EPS32 if result.dtype == np.float32 else EPS64
     for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
         want, size = scalar_series(float(x), int(terms), parity)
@@ -708,48 +729,26 @@ def test_scalar_series(function: Callable[..., Any], phi: Any, terms: Any) -> No
         )
 
 
-@SETTINGS
-@given(anything(()), TERMS)
-def test_euler_series(phi: Any, terms: Any) -> None:
-    result = call(rodrigues.euler_series, phi, terms, names=("phi", "terms"))
-    if isinstance(result, Refused):
-        refuse_series_only_on_overflow("euler_series", phi, terms, result)
+@series_given(rodrigues.euler_series, rodrigues.euler_partial_sums)
+def test_euler_sums(function: Callable[..., Any], phi: Any, terms: Any) -> None:
+    accepted = series_accepted(function, phi, terms)
+    if accepted is None:
         return
-    assert valid_terms(terms), f"euler_series took terms={terms!r}"
-    arr = as_array(phi)
-    assert arr is not None, f"euler_series took {phi!r}"
-    assert np.isfinite(arr).all(), f"euler_series took {phi!r}"
-    # The rounding of a sum of N terms in the result's precision (complex64 for float32).
-    eps = EPS32 if np.asarray(result).dtype == np.complex64 else EPS64
-    for x, got in zip(arr.astype(np.float64).ravel(), np.ravel(result), strict=True):
-        if abs(x) > 50:
-            continue
-        want = sum((1j * float(x)) ** k / math.factorial(k) for k in range(int(terms)))
-        size = sum(abs(float(x)) ** k / math.factorial(k) for k in range(int(terms)))
-        assert abs(got - want) <= 16 * (int(terms) + 1) * eps * size + 1e-300
-
-
-@SETTINGS
-@given(anything(()), TERMS)
-def test_euler_partial_sums(phi: Any, terms: Any) -> None:
-    result = call(rodrigues.euler_partial_sums, phi, terms, names=("phi", "terms"))
-    if isinstance(result, Refused):
-        refuse_series_only_on_overflow("euler_partial_sums", phi, terms, result)
-        return
-    assert valid_terms(terms), f"euler_partial_sums took terms={terms!r}"
-    arr = as_array(phi)
-    assert arr is not None, f"euler_partial_sums took {phi!r}"
-    assert np.isfinite(arr).all(), f"euler_partial_sums took {phi!r}"
-    sums = np.asarray(result).reshape(arr.size, int(terms) + 1)
+    result, arr = accepted
+    # euler_series gives the sum of N terms; euler_partial_sums those of m terms, m <= N.
+    n = int(terms)
+    counts = [n] if function is rodrigues.euler_series else list(range(n + 1))
+    sums = np.asarray(result).reshape(arr.size, len(counts))
+    # The rounding of a sum of m terms in the result's precision (complex64 for float32).
     eps = EPS32 if sums.dtype == np.complex64 else EPS64
     for x, row in zip(arr.astype(np.float64).ravel(), sums, strict=True):
         if abs(x) > 50:
             continue
-        for m, got in enumerate(row):
-            want = sum((1j * float(x)) ** k / math.factorial(k) for k in range(m))
-            size = sum(abs(float(x)) ** k / math.factorial(k) for k in range(m))
+        for m, got in zip(counts, row, strict=True):
+            want, size = euler_sum(float(x), m)
             assert abs(got - want) <= 16 * (m + 1) * eps * size + 1e-300, (
-                f"euler_partial_sums({x}, {terms})[{m}] = {got}, expected {want}"
+                f"{function.__name__}({x}, {terms}): the sum of {m} terms is {got}, "
+                f"expected {want}"
             )
 
 
