@@ -1,3 +1,15 @@
+// Run a callback on every page: after each of Material's instant navigations (its document$
+// also emits for the first page), or once on load where instant navigation is off (file://).
+// A global of this file: the sections below are each their own closure.
+function onEveryPage(callback) {
+  "use strict";
+  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
+    window.document$.subscribe(callback);
+  } else {
+    window.addEventListener("load", callback);
+  }
+}
+
 // Copy the LaTeX source of a numbered equation. Event delegation on the document, so it
 // keeps working across Material's instant navigation, over http and over file://.
 (function () {
@@ -80,11 +92,7 @@
     });
   }
 
-  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
-    window.document$.subscribe(settle);
-  } else {
-    window.addEventListener("load", settle);
-  }
+  onEveryPage(settle);
 })();
 
 // Mark the equation a link points to, on the same page as across pages. :target follows only
@@ -124,11 +132,7 @@
   });
   window.addEventListener("hashchange", fromAddress);
   window.addEventListener("popstate", fromAddress);
-  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
-    window.document$.subscribe(fromAddress);
-  } else {
-    window.addEventListener("load", fromAddress);
-  }
+  onEveryPage(fromAddress);
 })();
 
 // Accessible names and keyboard access for parts of Material's own markup, set again after
@@ -204,9 +208,5 @@
     window.clearTimeout(resizing);
     resizing = window.setTimeout(focusableWrappers, 150);
   });
-  if (typeof window.document$ !== "undefined" && window.document$.subscribe) {
-    window.document$.subscribe(applySoon);
-  } else {
-    window.addEventListener("load", applySoon);
-  }
+  onEveryPage(applySoon);
 })();
