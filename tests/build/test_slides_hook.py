@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import Build, assert_build_fails, build_site
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 from rodrigues_site.hooks import slides
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -33,28 +33,18 @@ pytestmark = pytest.mark.skipif(
     not (ROOT / "node_modules" / "reveal.js").is_dir(), reason="node_modules missing: npm ci"
 )
 
-CONFIG = "\n".join([
-    "site_name: hook test",
-    "use_directory_urls: false",
-    "strict: true",
-    "theme:",
-    "  name: mkdocs",
-    "markdown_extensions:",
-    "  - attr_list",
-    "  - md_in_html",
-    "  - tables",
-    "  - toc:",
-    "      permalink: true",
-    "  - pymdownx.arithmatex:",
-    "      generic: true",
-    "  - pymdownx.superfences",
-    "hooks:",
-    *(f"  - {hook.as_posix()}" for hook in HOOKS),
-    "extra:",
-    "  polyfills:",
-    "    - assets/javascripts/iframe-worker-shim.js",
-    "",
-])  # fmt: skip
+CONFIG = mkdocs_config(
+    HOOKS,
+    [
+        "attr_list",
+        "md_in_html",
+        "tables",
+        {"toc": {"permalink": True}},
+        {"pymdownx.arithmatex": {"generic": True}},
+        "pymdownx.superfences",
+    ],
+    extra={"polyfills": ["assets/javascripts/iframe-worker-shim.js"]},
+)
 
 CHAPTER = r"""
     # Alpha

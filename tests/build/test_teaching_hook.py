@@ -12,26 +12,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from helpers import Build, assert_build_fails, build_site
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 
 ROOT = Path(__file__).resolve().parents[2]
 HOOKS = [ROOT / "scripts" / "hooks" / f"{name}.py" for name in ("exercises", "teaching")]
 
-CONFIG = "\n".join([
-    "site_name: hook test",
-    "use_directory_urls: false",
-    "strict: true",
-    "theme:",
-    "  name: mkdocs",
-    "markdown_extensions:",
-    "  - attr_list",
-    "  - tables",
-    "  - toc:",
-    "      permalink: true",
-    "hooks:",
-    *(f"  - {hook.as_posix()}" for hook in HOOKS),
-    "",
-])  # fmt: skip
+CONFIG = mkdocs_config(HOOKS, ["attr_list", "tables", {"toc": {"permalink": True}}])
 
 CHAPTER = """
     # Alpha
