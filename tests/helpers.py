@@ -122,6 +122,17 @@ def wait_for_instant_navigation(tab: Any) -> None:
     tab.evaluate(INSTANT_READY_JS)
 
 
+def open_tab(context: Any, url: str) -> tuple[Any, list[str]]:
+    """A new tab of ``context`` loaded at ``url``, and the list its console errors and page
+    errors are appended to from then on."""
+    tab = context.new_page()
+    errors: list[str] = []
+    tab.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    tab.on("pageerror", lambda e: errors.append(str(e)))
+    tab.goto(url, wait_until="load")
+    return tab, errors
+
+
 def chromium_executable() -> str | None:
     """The Chromium to launch: $CHROMIUM or /usr/bin/chromium if present, else PATH's."""
     return CHROMIUM if Path(CHROMIUM).is_file() else shutil.which("chromium")

@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from helpers import wait_for_instant_navigation
+from helpers import open_tab, wait_for_instant_navigation
 
 MARKER = "__rodriguesNoReload"
 
@@ -31,11 +31,7 @@ def cross_page_eqref(site: Any, nav_order: list[str]) -> tuple[str, str, str]:
 
 
 def open_page(context: Any, url: str) -> tuple[Any, list[str]]:
-    tab = context.new_page()
-    errors: list[str] = []
-    tab.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    tab.on("pageerror", lambda e: errors.append(str(e)))
-    tab.goto(url, wait_until="load")
+    tab, errors = open_tab(context, url)
     wait_for_instant_navigation(tab)
     tab.evaluate(f"() => {{ window.{MARKER} = true; }}")
     return tab, errors

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from helpers import wait_for_instant_navigation
+from helpers import open_tab, wait_for_instant_navigation
 
 #: The interactive figures' scripts, and the figure each page has (None: no figure).
 INTERACTIVE = "javascripts/interactive/"
@@ -35,7 +35,8 @@ def script_tags(site: Any, name: str) -> list[Any]:
 def test_no_page_has_a_script_that_holds_the_parser(site: Any) -> None:
     """Every script the body loads from a file is deferred; the bundle is one of them."""
     pages = [n for n in site.names() if not n.startswith("slides/")]
-    assert "geometry.html" in pages and "404.html" in pages
+    assert "geometry.html" in pages
+    assert "404.html" in pages
     for name in pages:
         tags = script_tags(site, name)
         body = [t for t in tags if any(a.tag == "body" for a in t.ancestors())]
@@ -56,38 +57,32 @@ def test_interactive_scripts_are_not_in_the_markup(site: Any) -> None:
         assert not others, f"{name}: {others}"
 
 
-def requested_scripts(tab: Any) -> list[str]:
-    """The interactive scripts the page has, by file name, in document order (over file://
-    Chromium keeps no resource timing: the script elements are what is counted)."""
+def interactive_script_names(tab: Any, urls: str) -> list[str]:
+    """The file names of the interactive scripts among the URLs the JavaScript expression
+    ``urls`` lists in ``tab``, in its order."""
     names: list[str] = tab.evaluate(
-        """(folder) => [...document.querySelectorAll("script[src]")]
-            .map((s) => new URL(s.src).pathname)
+        f"""(folder) => {urls}
+            .map((url) => new URL(url).pathname)
             .filter((path) => path.includes(folder))
             .map((path) => path.split("/").pop())""",
         INTERACTIVE,
     )
     return names
+
+
+def requested_scripts(tab: Any) -> list[str]:
+    """The interactive scripts the page has, by file name, in document order (over file://
+    Chromium keeps no resource timing: the script elements are what is counted)."""
+    return interactive_script_names(
+        tab, '[...document.querySelectorAll("script[src]")].map((s) => s.src)'
+    )
 
 
 def fetched_scripts(tab: Any) -> list[str]:
     """The interactive scripts fetched over http since the page was first loaded."""
-    names: list[str] = tab.evaluate(
-        """(folder) => performance.getEntriesByType("resource")
-            .map((e) => new URL(e.name).pathname)
-            .filter((path) => path.includes(folder))
-            .map((path) => path.split("/").pop())""",
-        INTERACTIVE,
+    return interactive_script_names(
+        tab, 'performance.getEntriesByType("resource").map((e) => e.name)'
     )
-    return names
-
-
-def open_tab(context: Any, url: str) -> tuple[Any, list[str]]:
-    tab = context.new_page()
-    errors: list[str] = []
-    tab.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    tab.on("pageerror", lambda e: errors.append(str(e)))
-    tab.goto(url, wait_until="load")
-    return tab, errors
 
 
 def test_each_page_fetches_the_scripts_of_its_own_figures(browser: Any, server: Any) -> None:
@@ -153,7 +148,12 @@ def test_instant_navigation_brings_and_keeps_the_figures_scripts(
         assert tab.evaluate("() => window.__stay === true"), "a click reloaded the page"
         fetched = fetched_scripts(tab)
         assert requested_scripts(tab) == fetched, "a script element was added twice"
-        expected = ["loader.js", *SHARED, FIGURES["geometry.html"][1], FIGURES["convergence.html"][1]]
+        expected = [
+            "loader.js",
+            *SHARED,
+            FIGURES["geometry.html"][1],
+            FIGURES["convergence.html"][1],
+        ]
         assert sorted(fetched) == sorted(expected), fetched
         assert not errors, errors
         tab.close()
