@@ -15,12 +15,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from helpers import examples
-from rodrigues.cross import hat
-from rodrigues.series import (
+from rodrigues import (
     SeriesOverflowError,
     euler_partial_sums,
     euler_series,
     expm_series,
+    hat,
     one_minus_cos_series,
     regrouped_series,
     sin_series,

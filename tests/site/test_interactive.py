@@ -46,27 +46,40 @@ FIGURES = {EXPLORER_PAGE: EXPLORER, GEOMETRY_PAGE: GEOMETRY}
 EPS = 2.0**-52
 REL = 1e-12
 
+# A JavaScript function setControls(id, setting) that sets figure id's controls named in
+# setting ({suffix: value}) through their fields, as typing or a click would.
+SET_CONTROLS = """
+const setControls = (id, setting) => {
+  for (const [suffix, value] of Object.entries(setting)) {
+    const input = document.getElementById(`${id}-${suffix}`);
+    if (input.type === "checkbox") {
+      if (input.checked !== value) { input.click(); }
+    } else {
+      input.value = String(value);
+      input.dispatchEvent(new Event("change", { bubbles: true }));
+    }
+  }
+};
+"""
+
 # Sets a figure's controls through its number fields, as typing would, and returns the
 # figure's data- attributes after each setting.
-SET_AND_READ = """
+SET_AND_READ = (
+    """
 ([id, settings]) => {
+"""
+    + SET_CONTROLS
+    + """
   const figure = document.getElementById(id);
   const read = () => Object.fromEntries(
     [...figure.attributes].filter((a) => a.name.startsWith("data-")).map((a) => [a.name, a.value]));
   return settings.map((setting) => {
-    for (const [suffix, value] of Object.entries(setting)) {
-      const input = document.getElementById(`${id}-${suffix}`);
-      if (input.type === "checkbox") {
-        if (input.checked !== value) { input.click(); }
-      } else {
-        input.value = String(value);
-        input.dispatchEvent(new Event("change", { bubbles: true }));
-      }
-    }
+    setControls(id, setting);
     return read();
   });
 }
 """
+)
 
 
 def is_local(url: str) -> bool:
@@ -541,20 +554,16 @@ EXPLORER_STATES = [
 # Sets the controls as SET_AND_READ does, and after each setting reads what is drawn: each
 # label's box and the name of what it labels, each arrow's path, and each text's box against
 # its SVG's, both as laid out on the screen.
-DRAWN = """
+DRAWN = (
+    """
 ([id, settings]) => {
+"""
+    + SET_CONTROLS
+    + """
   const figure = document.getElementById(id);
   const rect = (r) => [r.left, r.top, r.right, r.bottom];
   return settings.map((setting) => {
-    for (const [suffix, value] of Object.entries(setting)) {
-      const input = document.getElementById(`${id}-${suffix}`);
-      if (input.type === "checkbox") {
-        if (input.checked !== value) { input.click(); }
-      } else {
-        input.value = String(value);
-        input.dispatchEvent(new Event("change", { bubbles: true }));
-      }
-    }
+    setControls(id, setting);
     const labels = [...figure.querySelectorAll("text[data-names]")]
       .filter((t) => getComputedStyle(t).display !== "none")
       .map((t) => { const b = t.getBBox();
@@ -571,6 +580,7 @@ DRAWN = """
   });
 }
 """
+)
 
 
 def path_segments(d: str) -> list[tuple[float, float, float, float]]:
