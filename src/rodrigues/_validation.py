@@ -373,6 +373,13 @@ def broadcast_batch(
         raise ValueError(msg) from None
 
 
+def refuse_above(value: float, name: str, maximum: float | None, why: str) -> None:
+    """Refuse a value above ``maximum``, where one is given; ``why`` follows the message."""
+    if maximum is not None and value > maximum:
+        msg = f"{name} must be at most {maximum}; got {short(value)}{why}"
+        raise ValueError(msg)
+
+
 def as_integer(
     value: Any,
     name: str,
@@ -398,9 +405,7 @@ def as_integer(
     if number < minimum:
         msg = f"{name} must be {want}; got {short(number)}"
         raise ValueError(msg)
-    if maximum is not None and number > maximum:
-        msg = f"{name} must be at most {maximum}; got {short(number)}{why}"
-        raise ValueError(msg)
+    refuse_above(number, name, maximum, why)
     return number
 
 
@@ -442,9 +447,7 @@ def as_tolerance(value: Any, name: str, *, maximum: float | None = None, why: st
     if not (np.isfinite(tol) and tol >= 0):
         msg = f"{name} must be a finite non-negative number; got {tol!r}"
         raise ValueError(msg)
-    if maximum is not None and tol > maximum:
-        msg = f"{name} must be at most {maximum}; got {tol!r}{why}"
-        raise ValueError(msg)
+    refuse_above(tol, name, maximum, why)
     return tol
 
 

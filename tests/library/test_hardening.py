@@ -20,6 +20,7 @@ import math
 import re
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import mpmath
@@ -504,25 +505,53 @@ def moderate(dtype: Any) -> st.SearchStrategy[float]:
     return st.floats(-bound, bound, allow_nan=False, width=64 if dtype == np.float64 else 32)
 
 
+@dataclass(frozen=True)
+class Family:
+    """Functions taking arrays of one kind, and what their inputs are drawn from."""
+
+    functions: list[tuple[str, Callable[[Any], Any]]]
+    dtypes: list[Any]
+    shapes: st.SearchStrategy[tuple[int, ...]]
+    integer_bound: int
+    floats: Callable[[Any], st.SearchStrategy[float]]
+
+    def draw(self, data: st.DataObject) -> tuple[Callable[[Any], Any], np.ndarray[Any, Any]]:
+        """One of the functions, and an input for it of one of the dtypes and shapes."""
+        function = data.draw(st.sampled_from(self.functions))[1]
+        dtype = data.draw(st.sampled_from(self.dtypes))
+        if np.dtype(dtype).kind == "i":
+            elements = st.integers(-self.integer_bound, self.integer_bound)
+        else:
+            elements = self.floats(dtype)
+        return function, data.draw(hnp.arrays(dtype, data.draw(self.shapes), elements=elements))
+
+
+ARRAY_FAMILIES = {
+    "vector": Family(
+        VECTOR_FUNCTIONS,
+        [np.float64, np.float32, np.int32],
+        hnp.array_shapes(min_dims=0, max_dims=2, max_side=3).map(lambda s: (*s, 3)),
+        50,
+        moderate,
+    ),
+    "scalar": Family(
+        SCALAR_FUNCTIONS,
+        [np.float64, np.float32, np.int64],
+        hnp.array_shapes(min_dims=0, max_dims=2, min_side=1, max_side=3),
+        20,
+        lambda dtype: st.floats(-20, 20, width=32),
+    ),
+}
+
+
+@pytest.mark.parametrize("family", list(ARRAY_FAMILIES))
 @SETTINGS
-@given(
-    st.sampled_from(VECTOR_FUNCTIONS),
-    st.sampled_from([np.float64, np.float32, np.int32]),
-    hnp.array_shapes(min_dims=0, max_dims=2, max_side=3),
-    CLASSES,
-    st.integers(0, 100),
-    st.data(),
-)
-def test_vector_functions_take_every_input_class(  # noqa: PLR0917
-    named: tuple[str, Callable[[Any], Any]], dtype: Any, batch: tuple[int, ...], kind: str,
-    at: int, data: st.DataObject,
-) -> None:  # fmt: skip
-    shape = (*batch, 3)
-    if np.dtype(dtype).kind == "i":
-        arr = data.draw(hnp.arrays(dtype, shape, elements=st.integers(-50, 50)))
-    else:
-        arr = data.draw(hnp.arrays(dtype, shape, elements=moderate(dtype)))
-    check_class(named[1], arr, kind, at)
+@given(CLASSES, st.integers(0, 100), st.data())
+def test_array_functions_take_every_input_class(
+    family: str, kind: str, at: int, data: st.DataObject
+) -> None:
+    function, arr = ARRAY_FAMILIES[family].draw(data)
+    check_class(function, arr, kind, at)
 
 
 @SETTINGS
@@ -541,26 +570,6 @@ def test_matrix_functions_take_every_input_class(  # noqa: PLR0917
     arr = R.exp(np.array([w] * max(count, 1))).astype(dtype)
     if count == 0:
         arr = arr[0]
-    check_class(named[1], arr, kind, at)
-
-
-@SETTINGS
-@given(
-    st.sampled_from(SCALAR_FUNCTIONS),
-    st.sampled_from([np.float64, np.float32, np.int64]),
-    hnp.array_shapes(min_dims=0, max_dims=2, min_side=1, max_side=3),
-    CLASSES,
-    st.integers(0, 100),
-    st.data(),
-)
-def test_scalar_functions_take_every_input_class(  # noqa: PLR0917
-    named: tuple[str, Callable[[Any], Any]], dtype: Any, shape: tuple[int, ...], kind: str,
-    at: int, data: st.DataObject,
-) -> None:  # fmt: skip
-    if np.dtype(dtype).kind == "i":
-        arr = data.draw(hnp.arrays(dtype, shape, elements=st.integers(-20, 20)))
-    else:
-        arr = data.draw(hnp.arrays(dtype, shape, elements=st.floats(-20, 20, width=32)))
     check_class(named[1], arr, kind, at)
 
 
