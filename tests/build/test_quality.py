@@ -67,7 +67,7 @@ def test_mypy_strict() -> None:
 DUPLICATES_COUNTED = 29
 #: The count when this test last went down: a change that adds a pair fails here; one
 #: that removes pairs lowers it.
-DUPLICATES_CEILING = 12
+DUPLICATES_CEILING = 11
 DUPLICATES_LINE_RE = re.compile(r"^(?:(?P<count>\d+) pairs? of places|no duplicates)")
 
 

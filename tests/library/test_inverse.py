@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -453,31 +454,47 @@ def test_project_to_rotation_at_extreme_scales() -> None:
     np.testing.assert_allclose(q, scipy.linalg.polar(m)[0], rtol=0, atol=4 * EPS)
 
 
-def test_project_refuses_rank_deficient_naming_where() -> None:
-    m = np.broadcast_to(np.eye(3), (2, 2, 3, 3)).copy()
-    m[1, 0] = np.diag([np.pi / 4, 0.0, 0.0])  # in [1/2, 1): no scaling before the SVD
-    msg = (
-        "M must have a unique nearest rotation (sigma_2 + sign(det M) sigma_3 > 0 for its "
-        "singular values sigma_1 >= sigma_2 >= sigma_3); got singular values "
-        "[0.785 0.    0.   ] and det M of sign + at index (1, 0): the nearest rotation is "
-        "not unique"
-    )
+@pytest.mark.parametrize(
+    ("function", "batch", "at", "value", "msg"),
+    [
+        pytest.param(
+            project_to_rotation,
+            (2, 2),
+            (1, 0),
+            np.diag([np.pi / 4, 0.0, 0.0]),  # in [1/2, 1): no scaling before the SVD
+            "M must have a unique nearest rotation (sigma_2 + sign(det M) sigma_3 > 0 for its "
+            "singular values sigma_1 >= sigma_2 >= sigma_3); got singular values "
+            "[0.785 0.    0.   ] and det M of sign + at index (1, 0): the nearest rotation is "
+            "not unique",
+            id="project-rank-deficient-naming-where",
+        ),
+        pytest.param(
+            log,
+            (3,),
+            (2, 0, 1),
+            # R = I + 1e-3 E_01: R^T R - I = 1e-3 (E_01 + E_10) + 1e-6 E_11, largest entry
+            # 1e-3; the default atol is sqrt(eps) = 1.49e-8.
+            1e-3,
+            "R must be a rotation matrix (orthogonal, R^T R = I): max |R^T R - I| = 0.001 "
+            "exceeds atol = 1.49e-08 at index (2,); for a matrix that is a rotation only "
+            "approximately (rounded or measured entries), call project_to_rotation(R) first, "
+            "or pass a larger atol",
+            id="log-not-orthogonal-saying-what-to-do",
+        ),
+    ],
+)
+def test_refusal_names_the_matrix_and_what_is_wrong(
+    function: Callable[[np.ndarray], np.ndarray],
+    batch: tuple[int, ...],
+    at: tuple[int, ...],
+    value: object,
+    msg: str,
+) -> None:
+    # A batch of identities with one entry (or matrix) at ``at`` set to ``value``.
+    m = np.broadcast_to(np.eye(3), (*batch, 3, 3)).copy()
+    m[at] = value
     with pytest.raises(ValueError, match="^" + re.escape(msg) + "$"):
-        project_to_rotation(m)
-
-
-def test_log_refuses_a_matrix_that_is_not_orthogonal_saying_what_to_do() -> None:
-    # R = I + 1e-3 E_01: R^T R - I = 1e-3 (E_01 + E_10) + 1e-6 E_11, largest entry 1e-3;
-    # the default atol is sqrt(eps) = 1.49e-8.
-    r = np.broadcast_to(np.eye(3), (3, 3, 3)).copy()
-    r[2, 0, 1] = 1e-3
-    msg = (
-        "R must be a rotation matrix (orthogonal, R^T R = I): max |R^T R - I| = 0.001 exceeds "
-        "atol = 1.49e-08 at index (2,); for a matrix that is a rotation only approximately "
-        "(rounded or measured entries), call project_to_rotation(R) first, or pass a larger atol"
-    )
-    with pytest.raises(ValueError, match="^" + re.escape(msg) + "$"):
-        log(r)
+        function(m)
 
 
 def test_project_to_rotation_reports_the_singular_values_of_the_given_matrix() -> None:
