@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from helpers import BASE_EXTENSIONS, Build, assert_build_fails, build_site, mkdocs_config
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 from rodrigues_site.hooks import slides
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -36,8 +36,10 @@ pytestmark = pytest.mark.skipif(
 CONFIG = mkdocs_config(
     HOOKS,
     [
-        *BASE_EXTENSIONS,
+        "attr_list",
         "md_in_html",
+        "tables",
+        {"toc": {"permalink": True}},
         {"pymdownx.arithmatex": {"generic": True}},
         "pymdownx.superfences",
     ],

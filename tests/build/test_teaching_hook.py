@@ -12,12 +12,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from helpers import BASE_EXTENSIONS, Build, assert_build_fails, build_site, mkdocs_config
+from helpers import Build, assert_build_fails, build_site, mkdocs_config
 
 ROOT = Path(__file__).resolve().parents[2]
 HOOKS = [ROOT / "scripts" / "hooks" / f"{name}.py" for name in ("exercises", "teaching")]
 
-CONFIG = mkdocs_config(HOOKS, BASE_EXTENSIONS)
+CONFIG = mkdocs_config(HOOKS, ["attr_list", "tables", {"toc": {"permalink": True}}])
 
 CHAPTER = """
     # Alpha
