@@ -273,36 +273,32 @@
   const RINGS = [3, 9, 17, 28, 42];
   const DIRECTIONS = 16;
 
+  // Liang-Barsky: clip the segment to the box; it hits if anything is left. No arrays: this
+  // runs for every spot tried of every label, each frame, and its arrays were garbage to collect.
   function boxHitsSegment(box, [[x1, y1], [x2, y2]]) {
-    // Liang-Barsky: clip the segment to the box; it hits if anything is left
-    let t0 = 0;
-    let t1 = 1;
     const dx = x2 - x1;
     const dy = y2 - y1;
-    const sides = [
-      [-dx, x1 - box.x0],
-      [dx, box.x1 - x1],
-      [-dy, y1 - box.y0],
-      [dy, box.y1 - y1],
-    ];
-    for (const [p, q] of sides) {
-      if (p === 0) {
-        if (q < 0) {
-          return false;
-        }
-      } else {
-        const t = q / p;
-        if (p < 0) {
-          t0 = Math.max(t0, t);
-        } else {
-          t1 = Math.min(t1, t);
-        }
-        if (t0 > t1) {
-          return false;
-        }
-      }
+    const clip = { t0: 0, t1: 1 };
+    return (
+      clipSide(clip, -dx, x1 - box.x0) &&
+      clipSide(clip, dx, box.x1 - x1) &&
+      clipSide(clip, -dy, y1 - box.y0) &&
+      clipSide(clip, dy, box.y1 - y1)
+    );
+  }
+
+  // one side of the box: narrows [t0, t1] to the part of the segment inside it
+  function clipSide(clip, p, q) {
+    if (p === 0) {
+      return q >= 0;
     }
-    return true;
+    const t = q / p;
+    if (p < 0) {
+      clip.t0 = Math.max(clip.t0, t);
+    } else {
+      clip.t1 = Math.min(clip.t1, t);
+    }
+    return clip.t0 <= clip.t1;
   }
 
   // the distance from a point to a segment
@@ -311,7 +307,9 @@
     const dy = y2 - y1;
     const l2 = dx * dx + dy * dy;
     const t = l2 > 0 ? Math.max(0, Math.min(1, ((px - x1) * dx + (py - y1) * dy) / l2)) : 0;
-    return Math.hypot(px - x1 - t * dx, py - y1 - t * dy);
+    const ex = px - x1 - t * dx;
+    const ey = py - y1 - t * dy;
+    return Math.sqrt(ex * ex + ey * ey);
   }
 
   // A label's box as drawn, relative to its (x, y): measured once, as its text never changes
@@ -414,6 +412,9 @@
                 hard += 1;
               }
             }
+          }
+          if (best && hard > best.hard) {
+            continue; // worse than the best whatever it costs
           }
           for (const l of guides) {
             if (boxesMeet(box, l) && boxHitsSegment(box, l.segment)) {
