@@ -35,7 +35,8 @@ def script_tags(site: Any, name: str) -> list[Any]:
 def test_no_page_has_a_script_that_holds_the_parser(site: Any) -> None:
     """Every script the body loads from a file is deferred; the bundle is one of them."""
     pages = [n for n in site.names() if not n.startswith("slides/")]
-    assert "geometry.html" in pages and "404.html" in pages
+    assert "geometry.html" in pages
+    assert "404.html" in pages
     for name in pages:
         tags = script_tags(site, name)
         body = [t for t in tags if any(a.tag == "body" for a in t.ancestors())]
@@ -153,7 +154,12 @@ def test_instant_navigation_brings_and_keeps_the_figures_scripts(
         assert tab.evaluate("() => window.__stay === true"), "a click reloaded the page"
         fetched = fetched_scripts(tab)
         assert requested_scripts(tab) == fetched, "a script element was added twice"
-        expected = ["loader.js", *SHARED, FIGURES["geometry.html"][1], FIGURES["convergence.html"][1]]
+        expected = [
+            "loader.js",
+            *SHARED,
+            FIGURES["geometry.html"][1],
+            FIGURES["convergence.html"][1],
+        ]
         assert sorted(fetched) == sorted(expected), fetched
         assert not errors, errors
         tab.close()
