@@ -661,3 +661,17 @@ def test_no_warning_at_huge_magnitudes(
         lambda: R.vee(R.hat(w)),
     ):
         refused_or(function)
+
+
+def test_truncation_error_every_counts_its_entries_exactly(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # every=True gives N + 1 errors per angle (N = 0, 1, ..., terms): a result of exactly the
+    # limit is made, one entry more is refused (the limit lowered, so no 2^26 array is made).
+    from rodrigues import _validation
+
+    monkeypatch.setattr(_validation, "MAX_OUTPUT_SIZE", 12)
+    phi = np.array([0.5, 1.0, 2.0])
+    assert R.truncation_error(phi, 3, every=True).size == 12
+    with pytest.raises(ValueError, match=r"would have 13 entries, more than the limit of 12"):
+        R.truncation_error(1.0, 12, every=True)
