@@ -76,11 +76,13 @@ def test_a_hook_calling_the_function_mid_call(case: str, hook: str) -> None:
             reenter(frame)
 
     install = sys.settrace if hook == "settrace" else sys.setprofile
+    # The hook in place before (a coverage tracer, a debugger) is put back afterwards.
+    previous = sys.gettrace() if hook == "settrace" else sys.getprofile()
     install(tracer if hook == "settrace" else profiler)  # type: ignore[operator]
     try:
         got = function(outer)
     finally:
-        install(None)
+        install(previous)
     assert len(nested) >= 5, "the hook never re-entered the library"
     assert same_bits(got, want_outer)
     assert all(same_bits(v, want_inner) for v in nested)
@@ -98,9 +100,13 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
     span = time.perf_counter() - start
     rng = np.random.default_rng(0)
     wrong_inner = handled = 0
+    running = True
 
     def arm() -> None:
-        signal.setitimer(signal.ITIMER_REAL, float(rng.uniform(1e-5, 1e-5 + span)))
+        # (not once the loop is over: a handler run late must not re-arm a timer that would
+        # then fire under the default action, which ends the process)
+        if running:
+            signal.setitimer(signal.ITIMER_REAL, float(rng.uniform(1e-5, 1e-5 + span)))
 
     def handler(signum: int, frame: FrameType | None) -> None:
         nonlocal wrong_inner, handled
@@ -121,6 +127,7 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
             except ValueError:
                 wrong_outer += 1
     finally:
+        running = False
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
     assert handled >= 20, "the timer hardly fired"
