@@ -52,6 +52,7 @@ from mkdocs.structure.pages import Page
 
 from rodrigues_site.hooks import exercises, teaching
 from rodrigues_site.hooks.site_rules import FENCE_RE
+from rodrigues_site.labels import REGISTRY
 from rodrigues_site.paths import ROOT
 
 log = logging.getLogger("mkdocs.plugins.rodrigues.slides")
@@ -79,7 +80,7 @@ FIGURE_ID_RE = re.compile(r'^<figure\b[^>]*\bid="(fig-[^"]+)"')
 H2_RE = re.compile(r'<h2\b[^>]*\bid="([^"]+)"[^>]*>')
 H1_END_RE = re.compile(r"</h1>")
 EQUATION_RE = re.compile(
-    r'<div class="equation" id="(eq-[^"]+)" data-label="([^"]+)" data-number="([^"]+)">.*?</div>',
+    r'<div class="equation" id="(eq-[^"]+)" data-label="([^"]+)"[^>]*>.*?</div>',
     re.DOTALL,
 )
 # The page's copy, permalink and code buttons, and the number it repeats under a phone's
@@ -87,7 +88,6 @@ EQUATION_RE = re.compile(
 TOOLS_RE = re.compile(r'<span class="equation-(?:tools|number-narrow)"[^>]*>.*?</span>', re.DOTALL)
 PARAGRAPH_RE = re.compile(r"<p>(.*?)</p>", re.DOTALL)
 FIGURE_RE = re.compile(r'<figure\b[^>]*\bid="(fig-[^"]+)"[^>]*>(.*?)</figure>', re.DOTALL)
-FIGURE_NUMBER_RE = re.compile(r'<span class="figure-number">Figure ([^:<]+):')
 IMG_RE = re.compile(r"<img\b[^>]*>")
 #: An interactive figure as the page renders it: its opening tag's attributes and its body.
 INTERACTIVE_RE = re.compile(
@@ -264,13 +264,13 @@ def _figures(body: str) -> list[Figure]:
     """The section's figures with both palettes' SVGs (an interactive one has none)."""
     out: list[Figure] = []
     for match in FIGURE_RE.finditer(body):
-        number = FIGURE_NUMBER_RE.search(match.group(2))
+        number = _number("figure", match.group(1))
         for img in IMG_RE.findall(match.group(2)):
             attrs = dict(ATTR_RE.findall(img))
             if number and "data-src-light" in attrs and "data-src-dark" in attrs:
                 light, dark = attrs["data-src-light"], attrs["data-src-dark"]
                 alt = attrs.get("alt", "")
-                out.append(Figure(match.group(1), number.group(1).strip(), alt, light, dark))
+                out.append(Figure(match.group(1), number, alt, light, dark))
                 break
     return out
 
@@ -288,15 +288,15 @@ def _interactives(body: str, page_url: str) -> list[Interactive]:
     out: list[Interactive] = []
     for match in INTERACTIVE_RE.finditer(body):
         attrs = dict(ATTR_RE.findall(match.group(1)))
-        number = FIGURE_NUMBER_RE.search(match.group(2))
+        number = _number("figure", attrs.get("id", ""))
         caption = STATIC_CAPTION_RE.search(match.group(2))
-        if "id" not in attrs or number is None or caption is None:
+        if number is None or caption is None:
             continue
         statics = [_target(href, page_url) for href in FIGREF_RE.findall(caption.group(1))]
         out.append(
             Interactive(
                 attrs["id"],
-                number.group(1).strip(),
+                number,
                 attrs["data-interactive"],
                 _relink(caption.group(1), page_url),
                 list(dict.fromkeys(statics)),
@@ -305,11 +305,21 @@ def _interactives(body: str, page_url: str) -> list[Interactive]:
     return out
 
 
+def _number(kind: str, label: str) -> str | None:
+    """The number of a labelled equation or figure, from the build's registry of labels."""
+    target = REGISTRY.targets[kind].get(label)
+    return None if target is None else target.number
+
+
 def _equations(body: str) -> list[tuple[str, str, str, str]]:
     """The displays of a piece of a page as the math hook rendered them: (anchor, label,
-    number, HTML). The one place this hook reads the math hook's work, so that it can move
-    to a registry of labels without touching the rest."""
-    return [(m.group(1), m.group(2), m.group(3), m.group(0)) for m in EQUATION_RE.finditer(body)]
+    number, HTML), each number from the registry of labels, not from the HTML."""
+    out = []
+    for match in EQUATION_RE.finditer(body):
+        number = _number("equation", match.group(2))
+        if number is not None:
+            out.append((match.group(1), match.group(2), number, match.group(0)))
+    return out
 
 
 def _copy(equation: str, anchor: str, number: str) -> str:
