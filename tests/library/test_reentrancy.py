@@ -88,16 +88,23 @@ def test_a_hook_calling_the_function_mid_call(case: str, hook: str) -> None:
     assert all(same_bits(v, want_inner) for v in nested)
 
 
+def timed(function: Callable[[Any], Any], argument: Any) -> float:
+    """The wall time of one call, in seconds."""
+    start = time.perf_counter()
+    function(argument)
+    return time.perf_counter() - start
+
+
 @pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs signal.setitimer")
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
     function, outer, inner = CASES[case]
     want_outer, want_inner = function(outer), function(inner)
-    start = time.perf_counter()
-    function(outer)
+    # The span of a warm call (the first call of a size also makes its scratch, several times
+    # slower, and alarms timed by it would fire too rarely).
+    span = min(timed(function, outer) for _ in range(3))
     # One-shot alarms at random moments within a call, re-armed by the handler once it is
     # done, so that the handler never starves the calls it interrupts.
-    span = time.perf_counter() - start
     rng = np.random.default_rng(0)
     wrong_inner = handled = 0
     running = True
@@ -130,5 +137,5 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
         running = False
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
-    assert handled >= 20, "the timer hardly fired"
+    assert handled >= 20, f"the timer hardly fired ({handled} times)"
     assert (wrong_outer, wrong_inner) == (0, 0)
