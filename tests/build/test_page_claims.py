@@ -26,7 +26,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from rodrigues import _double_double, closed_form, exp, hat, inverse, log, vee
+from rodrigues import _double_double, _half_turn, closed_form, exp, hat, inverse, log, vee
 from rodrigues.error import rounding_error_model, terms_needed
 from rodrigues.series import expm_series
 
@@ -259,13 +259,15 @@ def _spy(monkeypatch: pytest.MonkeyPatch, owner: Any, name: str) -> list[Any]:
 def test_log_takes_the_small_angle_factor_below_pi_over_6(monkeypatch: pytest.MonkeyPatch) -> None:
     says("inverse.md", "Below $\\phi = \\pi/6$ the factor $\\phi/(2\\sin\\phi)$")
     assert math.pi / 6 == inverse._SMALL_ANGLE
-    calls = _spy(monkeypatch, inverse, "_small_angle_factor")
     n = np.array([2.0, 3.0, 6.0]) / 7
-    log(exp(0.99 * math.pi / 6 * n))
-    assert calls
-    calls.clear()
-    log(exp(1.01 * math.pi / 6 * n))
-    assert not calls
+    # A batch takes the kernel's factor; one matrix alone its scalar form, on Python floats.
+    for name, batch in (("_small_angle_factor", (2,)), ("_arcsin", ())):
+        calls = _spy(monkeypatch, inverse, name)
+        log(np.broadcast_to(exp(0.99 * math.pi / 6 * n), (*batch, 3, 3)))
+        assert calls, name
+        calls.clear()
+        log(np.broadcast_to(exp(1.01 * math.pi / 6 * n), (*batch, 3, 3)))
+        assert not calls, name
 
 
 def test_the_small_angle_factor_is_arcsin_in_longdouble() -> None:
@@ -322,7 +324,7 @@ def test_a_half_turn_sign_in_doubt_is_taken_in_double_double(
     # Rounded half turns: their skew parts are of the size of rounding, far above the second
     # order of their non-orthogonality, so the first-order product decides every sign.
     rounded = exp(math.pi * n)
-    gram = _spy(monkeypatch, inverse, "_gram_double_double")
+    gram = _spy(monkeypatch, _half_turn, "_gram_double_double")
     log(rounded)
     assert not gram
     # Symmetric half turns made a little non-orthogonal (R = Q (I + S)) and given a skew part
@@ -331,7 +333,7 @@ def test_a_half_turn_sign_in_doubt_is_taken_in_double_double(
     q = 2 * n[:, :, None] * n[:, None, :] - np.eye(3)
     s = rng.uniform(-1e-9, 1e-9, size=(64, 3, 3))
     r = q @ (np.eye(3) + (s + s.transpose(0, 2, 1)) / 2) + np.cross(np.eye(3), 1e-30 * n[:, None])
-    block = _spy(monkeypatch, inverse, "_nearest_skew_signs_block")
+    block = _spy(monkeypatch, _half_turn, "_nearest_skew_signs_block")
     two_sum = _spy(monkeypatch, _double_double, "two_sum")
     exact = _spy(monkeypatch, inverse, "_nearest_skew_sign")
     omega = log(r, atol=1e-6)
@@ -351,9 +353,10 @@ def test_log_takes_the_axis_from_the_symmetric_part_beyond_two_thirds_of_pi(
     says("inverse.md", "For $\\cos\\phi < -\\tfrac12$ it takes the axis from the symmetric part")
     calls = _spy(monkeypatch, inverse, "_near_pi")
     n = np.array([2.0, 3.0, 6.0]) / 7
-    log(exp(0.99 * 2 * math.pi / 3 * n))
+    # A batch (one matrix alone takes the same branches on Python floats, bit for bit).
+    log(np.broadcast_to(exp(0.99 * 2 * math.pi / 3 * n), (2, 3, 3)))
     assert not calls
-    log(exp(1.01 * 2 * math.pi / 3 * n))
+    log(np.broadcast_to(exp(1.01 * 2 * math.pi / 3 * n), (2, 3, 3)))
     assert calls
 
 
