@@ -11,6 +11,7 @@ import ast
 import re
 import shutil
 import subprocess
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -195,3 +196,27 @@ def test_docstring_crossrefs_in_the_short_form(path: Path) -> None:
             + "\n".join(found),
             pytrace=False,
         )
+
+
+def test_the_plain_test_command_collects_every_folder_of_tests() -> None:
+    """`pytest` with no arguments (what `make test` runs) collects each folder of tests/.
+
+    pytest's default `norecursedirs` holds "build", which left tests/build out of every run
+    that collected `tests` as a whole; the list in pyproject.toml leaves it out."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    folders = {
+        line.split("/")[1] for line in proc.stdout.splitlines() if line.startswith("tests/")
+    }
+    expected = {
+        p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and any(p.glob("test_*.py"))
+    }
+    assert expected <= folders, f"not collected by a plain `pytest`: {sorted(expected - folders)}"
+    assert {"library", "build", "site"} <= expected
