@@ -712,6 +712,7 @@ def main(argv: list[str] | None = None) -> int:
         help="folder for the chapter PDFs (default: SITE, beside each page)",
     )
     parser.add_argument("--no-handouts", action="store_true", help="print the book only")
+    parser.add_argument("--no-decks", action="store_true", help="print no lecture's slides")
     parser.add_argument("--chromium", help="the Chromium executable (default: $CHROMIUM or PATH)")
     args = parser.parse_args(argv)
     start = time.perf_counter()
@@ -722,6 +723,7 @@ def main(argv: list[str] | None = None) -> int:
             args.handouts,
             args.chromium,
             with_handouts=not args.no_handouts,
+            with_decks=not args.no_decks,
         )
     except PrintError as error:
         print(f"print_pdf: {error}", file=sys.stderr)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -153,6 +154,8 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     here = Path(__file__).parent
     if any("second_build" in getattr(item, "fixturenames", ()) for item in items):
         WANTS_SECOND_BUILD.append(True)
+    if any("printed" in getattr(item, "fixturenames", ()) for item in items):
+        WANTS_PRINT.append(True)
     for item in items:
         if here in Path(str(item.path)).parents:
             item.add_marker(pytest.mark.browser)
@@ -196,6 +199,8 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
     first = build_site(tmp_path_factory.mktemp("build") / "site")
     if WANTS_SECOND_BUILD:
         SECOND.start(first.path.parent / "second-site")
+    if WANTS_PRINT:
+        PRINT.start(first.path, tmp_path_factory.mktemp("print"))
     return first
 
 
@@ -240,6 +245,53 @@ class SecondBuild:
 
 SECOND = SecondBuild()
 WANTS_SECOND_BUILD: list[bool] = []
+
+
+class BackgroundPrint:
+    """`make pdf`'s printing (the book, the handouts, the sheets; not the decks) of a copy of
+    the built site, started in the background as soon as the site is built, so that its
+    minutes of Chromium overlap with the browser tests; on a copy, because printing writes
+    the book's page into the site it prints while it runs."""
+
+    def __init__(self) -> None:
+        self.proc: subprocess.Popen[str] | None = None
+        self.out: Path | None = None
+
+    def start(self, site: Path, work: Path) -> None:
+        copy = work / "site"
+        shutil.copytree(site, copy)
+        self.out = work / "pdf"
+        self.out.mkdir()
+        command = [sys.executable, "-m", "rodrigues_site.print_pdf", str(copy)]
+        command += ["-o", str(self.out / "rodrigues.pdf"), "--handouts", str(self.out)]
+        self.proc = subprocess.Popen(
+            [*command, "--no-decks"],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            encoding="utf-8",
+        )
+
+    def wait(self) -> list[Path]:
+        """The PDFs written, the book first; fails the test with the printer's output."""
+        assert self.proc is not None
+        log, _ = self.proc.communicate(timeout=3600)
+        if self.proc.returncode != 0:
+            pytest.fail(f"rodrigues_site.print_pdf failed:\n{log[-4000:]}", pytrace=False)
+        return [Path(line.split()[1]) for line in log.splitlines() if line.startswith("wrote ")]
+
+
+PRINT = BackgroundPrint()
+WANTS_PRINT: list[bool] = []
+
+
+@pytest.fixture(scope="session")
+def printed_paths(site_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
+    """The PDFs `make pdf` prints but the decks', the book first (see `BackgroundPrint`)."""
+    if PRINT.proc is None:  # not started at the build (a prebuilt site, or chosen alone)
+        PRINT.start(site_dir, tmp_path_factory.mktemp("print"))
+    return PRINT.wait()
 
 
 @pytest.fixture(scope="session")

@@ -16,6 +16,7 @@ import importlib
 import re
 import shutil
 import subprocess
+import types
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -291,17 +292,12 @@ def read_pdf(path: Path) -> Pdf:
 
 
 @pytest.fixture(scope="module")
-def printed(site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFactory) -> Any:
-    """Everything `make pdf` prints, once: the book and the handouts."""
-    out = tmp_path_factory.mktemp("pdf")
-    module = load_print_pdf()
-    try:
-        # The decks' PDFs are tested by tests/site/test_slides_pdf.py (slow).
-        return module.print_all(
-            site_dir, out / "rodrigues.pdf", out, with_decks=False, browser=browser
-        )
-    except module.PrintError as error:
-        pytest.fail(f"scripts/rodrigues_site/print_pdf.py failed: {error}", pytrace=False)
+def printed(printed_paths: list[Path]) -> Any:
+    """Everything `make pdf` prints, once: the book and the handouts (the decks' PDFs are
+    tested by tests/site/test_slides_pdf.py), printed in the background from the site's
+    build on (tests/site/conftest.py)."""
+    assert printed_paths, "print_pdf wrote no PDF"
+    return [types.SimpleNamespace(path=path) for path in printed_paths]
 
 
 @pytest.fixture(scope="module")
