@@ -2,8 +2,8 @@ r"""The accuracy and speed that the library promises, in one place.
 
 The docstrings of `rodrigues.exp` and `rodrigues.log`, the README and the site's "Performance
 and accuracy" page state these bounds; ``tests/library/test_accuracy_screened.py`` asserts
-them over $2 \times 10^4$ samples per regime and ``scripts/rodrigues_site/bench.py`` measures
-them over $10^5$ (its results are in ``docs/data/bench.json``).
+them over $2 \times 10^4$ samples per regime and the package ``scripts/rodrigues_site/bench/``
+measures them over $10^5$ (its results are in ``docs/data/bench.json``).
 Errors are in units of ``float64``'s machine epsilon $\varepsilon = 2^{-52}$.
 """
 
