@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from rodrigues import _half_turn as half_turn
 from rodrigues import exp, inverse, log
 from rodrigues.reference import exp_reference, log_reference
 from rodrigues_site.bench.kernels import plain_exp
@@ -97,3 +98,99 @@ def test_the_careful_diagonal_gains_near_pi() -> None:
     ours, plain = worst(exp(w)) / EPS, worst(plain_exp(w)) / EPS
     assert ours <= 1.5
     assert ours < 0.75 * plain
+
+
+# The rows the screen cannot decide. A half turn about a coordinate axis has entries 0 and
+# +-1, so a matrix near one, with off-diagonal entries of size x, has its skew part known to
+# ulp(x) and R^T R - I of size x: the sign of n . a for the nearest rotation is then a
+# matter of x^2, which only the double-double and exact stages resolve. The expected logs
+# are the 60-digit (or more) reference's, of the polar factor of R.
+
+
+def near_axis_half_turns(
+    count: int, x: float, skew: float, seed: int, *, proportional: float = 0.0
+) -> np.ndarray:
+    """P R P^T, R = [[1, p, q], [p', -1, u], [q', u + c, -1]] with p..u of size x, c =
+    +-skew (the skew part's x component), P a random signed permutation (exact: the axis
+    becomes any signed coordinate axis). With ``proportional`` = lam != 0, p' = lam p and
+    q' = lam q (lam a power of two), so that n . a of R itself is exactly 0."""
+    rng = np.random.default_rng(seed)
+    out = np.empty((count, 3, 3))
+    for i in range(count):
+        p, pp, q, qq, u = x * rng.uniform(0.5, 1.0, 5) * rng.choice([-1.0, 1.0], 5)
+        if proportional:
+            pp, qq = proportional * p, proportional * q
+        c = skew * rng.choice([-1.0, 1.0])
+        r = np.array([[1.0, p, q], [pp, -1.0, u], [qq, u + c, -1.0]])
+        perm = np.eye(3)[rng.permutation(3)] * rng.choice([-1.0, 1.0], 3)[:, None]
+        out[i] = perm @ r @ perm.T
+    return out
+
+
+class StageCounts:
+    """The rows that reach the double-double stage and the exact stage of the sign."""
+
+    def __init__(self, monkeypatch: pytest.MonkeyPatch, *, exact_allowed: bool = True) -> None:
+        self.double_double = 0
+        self.exact = 0
+        block, exact = half_turn._nearest_skew_signs_block, inverse._nearest_skew_sign
+
+        def counted_block(r: np.ndarray, n: np.ndarray, exact_: Any) -> np.ndarray:
+            self.double_double += len(r)
+            return block(r, n, exact_)
+
+        def counted_exact(r: np.ndarray, n: np.ndarray) -> float:
+            if not exact_allowed:
+                no_exact_fallback()
+            self.exact += 1
+            return exact(r, n)
+
+        monkeypatch.setattr(half_turn, "_nearest_skew_signs_block", counted_block)
+        monkeypatch.setattr(inverse, "_nearest_skew_sign", counted_exact)
+
+
+def assert_the_logs_of_the_nearest_rotations(r: np.ndarray, dps: int, atol: float) -> None:
+    got = log(r)
+    want = log_reference(r, dps=dps)
+    # both signs of the axis occur (a sign lost or doubled in one of them would show)
+    signs = np.sign(np.einsum("ij,ij->i", want, np.abs(want)))
+    assert (signs > 0).any()
+    assert (signs < 0).any()
+    np.testing.assert_allclose(got, want, rtol=0, atol=atol)
+
+
+def test_the_double_double_stage_decides_the_sign(monkeypatch: pytest.MonkeyPatch) -> None:
+    # x = 1e-14: |R^T R - I| ~ 1e-14, so the screen's second-order bound is ~6e-26, above
+    # n . a ~ 4c = 8e-27, while double-double resolves that well above its own ~1e-28.
+    r = near_axis_half_turns(40, 1e-14, 2e-27, seed=5)
+    stages = StageCounts(monkeypatch, exact_allowed=False)
+    # Q differs from R by about x, and so do their logs.
+    assert_the_logs_of_the_nearest_rotations(r, dps=60, atol=4e-14)
+    assert stages.double_double == len(r)
+
+
+@pytest.mark.parametrize(
+    ("x", "skew", "proportional", "dps"),
+    [(1e-17, 0.0, 0.0, 60), (1e-14, 0.0, 2.0, 60), (1e-14, 0.0, -0.5, 60)],
+)
+def test_the_exact_stage_decides_the_sign(
+    x: float, skew: float, proportional: float, dps: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # n . a of the nearest rotation is of size x^2 (or the skew part of R cancels exactly in
+    # n . a), below what double-double can vouch for: the exact rational test decides.
+    r = near_axis_half_turns(40, x, skew, seed=7, proportional=proportional)
+    stages = StageCounts(monkeypatch)
+    assert_the_logs_of_the_nearest_rotations(r, dps=dps, atol=4 * x + 8 * EPS)
+    assert stages.exact == len(r)
+
+
+def test_the_exact_stage_near_the_bottom_of_the_exponent_range(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # x = 1e-280: the float64 products of the double-double stage underflow (x^2 = 1e-560),
+    # and its bounds with them: the floor of its bound (not the bound itself) sends the rows
+    # on. The reference needs the 560 digits below the entries of size 1.
+    r = near_axis_half_turns(12, 1e-280, 0.0, seed=11, proportional=2.0)
+    stages = StageCounts(monkeypatch)
+    assert_the_logs_of_the_nearest_rotations(r, dps=800, atol=8 * EPS)
+    assert stages.exact == len(r)
