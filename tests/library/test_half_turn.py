@@ -10,6 +10,7 @@ rotation, whatever the size of $H - I$ (here up to $10^{-7}$, under a loosened `
 
 from __future__ import annotations
 
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -194,3 +195,22 @@ def test_the_exact_stage_near_the_bottom_of_the_exponent_range(
     stages = StageCounts(monkeypatch)
     assert_the_logs_of_the_nearest_rotations(r, dps=800, atol=8 * EPS)
     assert stages.exact == len(r)
+
+
+def test_the_double_double_gram_matrix_against_exact_fractions() -> None:
+    # E = R^T R - I for rotations rounded to float64 (E ~ 1e-16, from sums of products of
+    # size 1 that cancel) and for matrices off orthogonal by 1e-14: each of the six entries
+    # within the returned error bound of the exact rational value, and that bound about
+    # eps |E| (the docstring's 1e-32 where E is 1e-16), not a mere bound of size eps.
+    rng = np.random.default_rng(17)
+    r = Rotation.random(300, random_state=rng).as_matrix()
+    r[150:] += rng.uniform(-1e-14, 1e-14, size=(150, 3, 3))
+    gram, size_e, error_e = half_turn._gram_double_double(r.reshape(-1, 9).T)
+    pairs = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
+    for m in range(len(r)):
+        f = [[Fraction(float(v)) for v in row] for row in r[m]]
+        exact = [sum(f[k][i] * f[k][j] for k in range(3)) - (i == j) for i, j in pairs]
+        errors = [abs(Fraction(float(gram[e, m])) - exact[e]) for e in range(6)]
+        assert max(errors) <= Fraction(float(error_e[m]))
+        assert float(size_e[m]) == float(max(abs(Fraction(float(g))) for g in gram[:, m]))
+        assert error_e[m] <= 64 * EPS * float(max(abs(x) for x in exact)) + 2e-300
