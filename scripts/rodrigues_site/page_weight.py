@@ -3,7 +3,7 @@
 Usage::
 
     python -m rodrigues_site.page_weight SITE_DIR [--page PAGE ...] [--detail PAGE]
-                                         [--repeat N] [--baseline PAGE]
+                                         [--repeat N] [--baseline PAGE] [--timeout S]
                                          [--max-mb MB] [--except PAGE ...] [--chromium PATH]
 
 Nothing is built: ``SITE_DIR`` is a site made by ``mkdocs build``. It is served over http from
@@ -29,6 +29,12 @@ printed with them). A first load of the baseline, not counted, starts the browse
 every page is loaded N times, in N rounds over all pages, and the median of each is shown. With ``--max-mb``, the exit status is 1 when a page (other than the
 ``--except`` ones) transfers more than that many megabytes (10^6 bytes), uncompressed.
 
+Each load is given ``--timeout`` seconds (120 by default) from navigation to the last response
+read: a page that takes longer (its load event never comes, or its scripts keep the network
+busy) is reported on the standard error, naming the page and the step it was waiting for, is
+left out of the tables, and makes the exit status 1; the other pages are still measured. Each
+load is also reported there as it ends, so a run that stalls shows where.
+
 The browser is ``--chromium``, else ``$CHROMIUM``, else ``/usr/bin/chromium``, driven by the
 ``playwright`` package (no browser download needed).
 """
@@ -43,6 +49,7 @@ import os
 import statistics
 import sys
 import threading
+import time
 import urllib.parse
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -64,6 +71,8 @@ KINDS = {
 COLUMNS = ["html", "css", "js", "font", "image", "other"]
 MB = 1_000_000
 BASELINE = "404.html"
+#: Seconds one page's load may take, from navigation to the last response read.
+TIMEOUT = 120.0
 #: Navigation timing of the document (milliseconds from its start) and its element count.
 TIMING_JS = """() => {
   const [nav] = performance.getEntriesByType("navigation");
@@ -97,6 +106,8 @@ class Weight:
     load: float = 0.0
     #: Seconds to the first paint of content (text or image): what a reader first sees.
     paint: float = 0.0
+    #: Why the load was given up (the step that outlasted the timeout), or empty.
+    error: str = ""
 
     @property
     def total(self) -> int:
@@ -129,29 +140,52 @@ def serve(site: Path) -> Iterator[str]:
         httpd.server_close()
 
 
-def measure(browser: Any, origin: str, page_path: str) -> Weight:
-    """Load one page with an empty cache and record every response's body size."""
+def measure(browser: Any, origin: str, page_path: str, timeout: float = TIMEOUT) -> Weight:
+    """Load one page with an empty cache and record every response's body size.
+
+    Every step shares one deadline, ``timeout`` seconds from navigation: past it the load is
+    given up, and ``error`` names the step that was waiting.
+    """
+    from playwright.sync_api import Error as PlaywrightError
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     weight = Weight(page_path)
+    deadline = time.monotonic() + timeout
+    step = "the browser context"
+
+    def left_ms() -> float:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise TimeoutError
+        return left * 1000
+
     context = browser.new_context()
     try:
-        # No time limit: a measurement waits for the page however slow it is.
-        context.set_default_timeout(0)
         page = context.new_page()
         seen: list[Any] = []
         page.on("response", seen.append)
         page.on("requestfailed", lambda request: weight.failed.append(request.url))
-        page.goto(f"{origin}/{urllib.parse.quote(page_path)}", wait_until="load")
-        page.wait_for_load_state("networkidle")
-        page.wait_for_timeout(500)  # a script's late fetch (the search index) is counted too
+        step = "the load event"
+        url = f"{origin}/{urllib.parse.quote(page_path)}"
+        page.goto(url, wait_until="load", timeout=left_ms())
+        step = "the network to be idle for 0.5 s (a script keeps fetching)"
+        page.wait_for_load_state("networkidle", timeout=left_ms())
+        step = "a script's late fetch"
+        # A script's late fetch (the search index) is counted too.
+        page.wait_for_timeout(min(500.0, left_ms()))
+        step = "the page's timings"
+        page.set_default_timeout(left_ms())
         timing = page.evaluate(TIMING_JS)
         weight.elements = int(timing["elements"])
         weight.interactive = float(timing["interactive"]) / 1000
         weight.load = float(timing["load"]) / 1000
         weight.paint = float(timing["paint"]) / 1000
         for response in seen:
+            step = f"the body of {response.url}"
+            left_ms()
             try:
                 body = response.body()
-            except Exception:  # noqa: BLE001 (a redirect or an aborted request has no body)
+            except PlaywrightError:  # a redirect or an aborted request has no body
                 body = b""
             kind = KINDS.get(response.request.resource_type, "other")
             weight.responses.append(
@@ -162,6 +196,8 @@ def measure(browser: Any, origin: str, page_path: str) -> Weight:
                     len(gzip.compress(body, compresslevel=6, mtime=0)),
                 )
             )
+    except (TimeoutError, PlaywrightTimeout):
+        weight.error = f"{page_path}: gave up after {timeout:g} s waiting for {step}"
     finally:
         context.close()
     return weight
@@ -265,10 +301,18 @@ def main(argv: list[str] | None = None) -> int:
         "--baseline",
         help=f"the page the timings are compared with (default {BASELINE}, if the site has it)",
     )
+    parser.add_argument(
+        "--timeout",
+        type=float,
+        default=TIMEOUT,
+        help=f"seconds one load may take before it is given up (default {TIMEOUT:g})",
+    )
     parser.add_argument("--chromium", help="the Chromium binary")
     args = parser.parse_args(argv)
     if args.repeat < 1:
         parser.error(f"--repeat must be a positive number of loads; got {args.repeat}")
+    if not args.timeout > 0:
+        parser.error(f"--timeout must be a positive number of seconds; got {args.timeout:g}")
 
     site: Path = args.site
     if not (site / "index.html").is_file():
@@ -286,38 +330,58 @@ def main(argv: list[str] | None = None) -> int:
 
     measured = sorted(set(pages) | set(args.detail) | ({baseline} if baseline else set()))
     runs: dict[str, list[Weight]] = {name: [] for name in measured}
+    given_up: dict[str, str] = {}
     with serve(site) as origin, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
         try:
             # One load not counted: the browser's first page pays for starting its renderer and
             # network service, which would count against whichever page comes first (404.html).
-            measure(browser, origin, baseline or measured[0])
+            measure(browser, origin, baseline or measured[0], args.timeout)
             # Rounds over all pages, so that a busy spell of the machine slows every page alike.
-            for _ in range(args.repeat):
+            for round_ in range(1, args.repeat + 1):
                 for page_path in measured:
-                    runs[page_path].append(measure(browser, origin, page_path))
+                    if page_path in given_up:
+                        continue  # one timeout is enough: the page is not measured again
+                    start = time.monotonic()
+                    weight = measure(browser, origin, page_path, args.timeout)
+                    took = time.monotonic() - start
+                    if weight.error:
+                        given_up[page_path] = weight.error
+                        print(weight.error, file=sys.stderr, flush=True)
+                    else:
+                        runs[page_path].append(weight)
+                    print(
+                        f"round {round_}/{args.repeat}: {page_path} {took:.1f} s",
+                        file=sys.stderr,
+                        flush=True,
+                    )
         finally:
             browser.close()
-    weights = [median_weight(runs[name]) for name in measured]
+    weights = [median_weight(runs[name]) for name in measured if name not in given_up]
     base = next((w for w in weights if w.page == baseline), None)
 
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"load average when done: {load} (on {os.cpu_count()} cores)")
-    print(table([w for w in weights if w.page in pages]))
-    print()
-    print(timing_table([w for w in weights if w.page in pages], base, args.repeat))
+    shown = [w for w in weights if w.page in pages]
+    if shown:
+        print(table(shown))
+        print()
+        print(timing_table(shown, base, args.repeat))
     for w in weights:
         if w.page in args.detail:
             print()
             print(detail(w))
         if w.failed:
             print(f"\n{w.page}: failed requests: {', '.join(w.failed)}", file=sys.stderr)
+    for error in given_up.values():
+        print(f"not measured: {error}", file=sys.stderr)
+    status = 1 if given_up else 0
     if args.max_mb is not None:
         over = [w for w in weights if w.total > args.max_mb * MB and w.page not in args.exempt]
         for w in over:
             print(f"{w.page}: {mb(w.total)} MB > {args.max_mb} MB", file=sys.stderr)
-        return 1 if over else 0
-    return 0
+        status = 1 if over else status
+    return status
 
 
 if __name__ == "__main__":

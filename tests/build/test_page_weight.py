@@ -95,8 +95,9 @@ def test_counts_exactly_what_the_page_loads(site: Path) -> None:
 def test_max_mb_fails_on_a_heavy_page_unless_excepted(site: Path) -> None:
     done = run_tool(str(site), "--max-mb", "0.001", "--except", "other.html")
     assert done.returncode == 1, done.stderr
-    assert "index.html" in done.stderr
-    assert "other.html" not in done.stderr
+    # The standard error also reports each load as it ends; these are the pages over the limit.
+    over = [line.split(":")[0] for line in done.stderr.splitlines() if " MB > " in line]
+    assert over == ["index.html"], done.stderr
     done = run_tool(str(site), "--max-mb", "1")
     assert done.returncode == 0, done.stderr
 
@@ -160,3 +161,31 @@ def test_timings_and_elements_against_the_404_page(site: Path) -> None:
     row = done.stdout.split("\n\n")[-1].splitlines()[2].split()
     assert row[0] == "404.html"
     assert row[6:] == ["1.00"] * 5
+
+
+def test_a_page_that_never_settles_is_named_and_the_rest_measured(site: Path) -> None:
+    """A script that fetches forever keeps the network busy: the load is given up at the
+    timeout with the page and the step named, the exit status is 1, other pages are measured."""
+    (site / "busy.html").write_text(
+        PAGE.replace(
+            '<script src="app.js"></script>',
+            "<script>setInterval(() => fetch('style.css?' + Math.random()), 100);</script>",
+        ),
+        encoding="utf-8",
+    )
+    done = run_tool(str(site), "--page", "busy.html", "--page", "index.html", "--timeout", "4")
+    assert done.returncode == 1, done.stdout
+    assert "busy.html: gave up after 4 s waiting for the network to be idle" in done.stderr
+    assert "not measured: busy.html" in done.stderr
+    timing = done.stdout.split("\n\n")[-1]
+    rows = [line.split()[0] for line in timing.splitlines()[2:]]
+    assert rows == ["index.html"], timing
+
+
+def test_refuses_a_timeout_that_is_not_positive(
+    tool: ModuleType, site: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        tool.main([str(site), "--timeout", "0"])
+    assert exit_info.value.code == 2
+    assert "--timeout must be a positive number of seconds; got 0" in capsys.readouterr().err
