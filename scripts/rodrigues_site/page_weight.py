@@ -73,6 +73,8 @@ MB = 1_000_000
 BASELINE = "404.html"
 #: Seconds one page's load may take, from navigation to the last response read.
 TIMEOUT = 120.0
+#: Seconds without an open request after which a page's network is idle.
+IDLE = 0.5
 #: Navigation timing of the document (milliseconds from its start) and its element count.
 TIMING_JS = """() => {
   const [nav] = performance.getEntriesByType("navigation");
@@ -163,16 +165,32 @@ def measure(browser: Any, origin: str, page_path: str, timeout: float = TIMEOUT)
     try:
         page = context.new_page()
         seen: list[Any] = []
+        in_flight: set[Any] = set()
+        last_activity = [time.monotonic()]
+
+        def started(request: Any) -> None:
+            in_flight.add(request)
+            last_activity[0] = time.monotonic()
+
+        def ended(request: Any) -> None:
+            in_flight.discard(request)
+            last_activity[0] = time.monotonic()
+
         page.on("response", seen.append)
+        page.on("request", started)
+        page.on("requestfinished", ended)
+        page.on("requestfailed", ended)
         page.on("requestfailed", lambda request: weight.failed.append(request.url))
         step = "the load event"
         url = f"{origin}/{urllib.parse.quote(page_path)}"
         page.goto(url, wait_until="load", timeout=left_ms())
+        # Idle: no request open for 0.5 s, so a script's late fetch (the search index) is
+        # counted. Counted here from the requests themselves: Playwright's "networkidle" can
+        # be lost for good when requests start and end before DOMContentLoaded (the slide
+        # decks, whose fonts load while their scripts run), and a wait on it never returned.
         step = "the network to be idle for 0.5 s (a script keeps fetching)"
-        page.wait_for_load_state("networkidle", timeout=left_ms())
-        step = "a script's late fetch"
-        # A script's late fetch (the search index) is counted too.
-        page.wait_for_timeout(min(500.0, left_ms()))
+        while in_flight or time.monotonic() - last_activity[0] < IDLE:
+            page.wait_for_timeout(min(100.0, left_ms()))
         step = "the page's timings"
         page.set_default_timeout(left_ms())
         timing = page.evaluate(TIMING_JS)
