@@ -70,9 +70,10 @@ _NEAR_PI_TRACE = -1.0
 _WIDE = np.longdouble
 _WIDE_IS_WIDER = np.finfo(_WIDE).nmant > np.finfo(np.float64).nmant
 
-# Matrices per block: a tenth of the batch (the scratch, 368 bytes a matrix, then stays below
-# twice the output, 24 bytes a matrix), within bounds: the kernel's sixty or so ufunc calls
-# per block cost little against 1024 matrices, and 4096 stay in the L2 cache.
+# Matrices per block: a fifteenth of the batch (the scratch, 600 bytes a matrix, and the
+# transposed copy of the block that take() makes, 72, then stay below twice the output, 24
+# bytes a matrix), within bounds: the kernel's sixty or so ufunc calls per block cost little
+# against 1024 matrices, and 4096 stay in the L2 cache.
 _BLOCK = 1024
 _BLOCK_MAX = 4096
 # In blocks of up to this many matrices the branches for small angles and half turns run on
@@ -189,8 +190,8 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     kernel's operations, in the same order, on Python floats and ``longdouble`` scalars
     (the batch kernel itself where the matrix is refused or the sign at a half turn is in
     doubt), and the tests hold the two to the same bits. Batches are evaluated in blocks of
-    a tenth of the batch (from 1024 to 4096 matrices) with preallocated buffers, so that the
-    temporary memory stays below about twice the output; the branches for small angles and
+    a fifteenth of the batch (from 1024 to 4096 matrices) with preallocated buffers, so that
+    the temporary memory stays below about twice the output; the branches for small angles and
     half turns run only where a row of the block needs them. At a half turn the sign test
     needs the nearest rotation's skew part, which is of the size of a rounding error: it is
     evaluated in double-double arithmetic, so that exact half turns cost a small multiple of
@@ -227,8 +228,8 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
         if one is not None:
             return one
     n = r.size // 9
-    # Blocks of a tenth of the batch, within bounds (see _BLOCK).
-    block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 10))))
+    # Blocks of a fifteenth of the batch, within bounds (see _BLOCK).
+    block = max(1, min(n, max(_BLOCK, min(_BLOCK_MAX, n // 15))))
     return batched(
         functools.partial(_log_kernel, tol=tol),
         r,
@@ -320,105 +321,49 @@ def _where(flat_index: int, shape: tuple[int, ...]) -> str:
     return at_index(np.unravel_index(flat_index, shape)) if shape else ""
 
 
-# The rows of a block's float64 scratch zf, as indices 3i + j of the entries R_ij: rows 5i + j
-# (j < 5) hold R_i(j mod 3), so that the cyclic index pairs of the orthogonality check are
-# slices, and rows 15, 16 and 19 hold R_02, R_10 and R_01 again, so that rows 14, 15, 16 =
-# (R_21, R_02, R_10) and rows 7, 13, 19 = (R_12, R_20, R_01) are slices too (17 and 18 fill).
-_ENTRIES = np.array([3 * i + j % 3 for i in range(3) for j in range(5)] + [2, 3, 0, 0, 1])
-# In blocks of up to _DENSE matrices, rows 20 to 28 hold (R_21, R_02, R_10), (R_12, R_20, R_01)
-# and the diagonal once more, copied into long double in one call, and rows 29 on the operands
-# of the check's products as contiguous arrays (the views of the rows 0 to 14 that larger
-# blocks use in their place): ufunc calls that widen their operands or step through strided
-# views cost two to four times a plain one on small arrays.
-_GRAM_LEFT_ENTRIES = [3 * i + j for i in range(3) for _ in range(2) for j in range(3)]
-_GRAM_RIGHT_ENTRIES = [3 * i + (d + j) % 3 for i in range(3) for d in range(2) for j in range(3)]
-_DET_ENTRIES = [3 + (1 + p + j) % 3 for p in range(2) for j in range(3)] + [
-    6 + (2 - p + j) % 3 for p in range(2) for j in range(3)
+# The rows of a block's scratch ``zf``, as flat indices 3i + j of the entries R_ij, all
+# gathered from the block by one take(): first the entries log() reads, (R_21, R_02, R_10),
+# (R_12, R_20, R_01) and the diagonal, copied into long double in one call; then the
+# operands of the check's products, each a contiguous run of rows: R_i(j+d) for d = 0, 1
+# (the orthogonality check), u = (R_1(j+1), R_1(j+2)) and v = (R_2(j+2), R_2(j+1)) (the
+# determinant). (Contiguous operands of the working dtype: ufunc calls that widen their
+# operands or step through strided views cost two to four times a plain one on small blocks.)
+_LOG_ENTRIES = [7, 2, 3, 5, 6, 1, 0, 4, 8]
+_GRAM_ENTRIES = [3 * i + (j + d) % 3 for i in range(3) for d in range(2) for j in range(3)]
+_DET_ENTRIES = [3 + (j + 1 + p) % 3 for p in range(2) for j in range(3)] + [
+    6 + (j + 2 - p) % 3 for p in range(2) for j in range(3)
 ]
-_ENTRIES_DENSE = np.concatenate(
-    [
-        _ENTRIES,
-        [7, 2, 3, 5, 6, 1, 0, 4, 8],
-        _GRAM_LEFT_ENTRIES,
-        _GRAM_RIGHT_ENTRIES,
-        _DET_ENTRIES,
-        [0, 1, 2],
-    ]
-)
+_ENTRIES = np.array(_LOG_ENTRIES + _GRAM_ENTRIES + _DET_ENTRIES)
 # Column k of the symmetric part (row k here), as rows of (d_0, d_1, d_2, s_12, s_02, s_01).
 _NEAR_PI_COLUMNS = np.array([[0, 5, 4], [5, 1, 3], [4, 3, 2]])
 
 
 class _Scratch:
-    """The buffers of `log()` for blocks of m matrices, the views its kernel uses, and its
-    constants as 0-d arrays of the working dtype (cheaper operands than Python floats)."""
+    """The buffers of `log()` for blocks of m matrices, named views into them (every one a
+    run of contiguous rows), and its constants as 0-d arrays of the working dtype (cheaper
+    operands than Python floats)."""
 
     __slots__ = (
-        "a",
-        "det",
-        "diag",
-        "entries",
-        "f",
-        "gram",
-        "gram_left",
-        "gram_right",
-        "half",
-        "m",
-        "near_pi",
-        "one",
-        "one64",
-        "phi",
-        "phi_t",
-        "prod",
-        "q",
-        "row0",
-        "small",
-        "sn",
-        "sq",
-        "t",
-        "tiny",
-        "trace_tmp",
-        "two",
-        "u",
-        "v",
-        "wide",
-        "wide_entries",
-        "x",
-        "y",
-        "z",
+        *("a", "dense", "det", "diag", "f", "gram", "gram_left", "gram_right", "half", "m"),
+        *("near_pi", "one", "one64", "phi", "phi_t", "prod", "q", "row0", "small", "sn"),
+        *("sq", "t", "tiny", "trace_tmp", "two", "u", "v", "wide", "wide_entries", "x", "y"),
         "zf",
     )
 
     def __init__(self, m: int) -> None:
         wide = _WIDE
         self.m, self.wide = m, np.dtype(wide)
-        dense = m <= _DENSE
-        self.entries = _ENTRIES_DENSE if dense else _ENTRIES
-        self.zf = zf = np.empty((len(self.entries), m))
-        z = zf[0:15].reshape(3, 5, m)
-        step = zf.itemsize
-        self.z = z
-        self.wide_entries: NDArray[np.floating[Any]] | None = None
-        if dense:
-            self.wide_entries = np.empty((9, m), dtype=wide)
-            self.x, self.y, self.diag = self.wide_entries.reshape(3, 3, m)
-        else:
-            self.diag, self.x, self.y = zf[0:13:6], zf[14:17], zf[7:20:6]
-        # Columns j and j + d (d = 0, 1) of each row: gram[d, j] = sum_i R_ij R_i(j+d).
-        # det R = sum_j R_0j (R_1(j+1) R_2(j+2) - R_1(j+2) R_2(j+1)): u = (R_1(j+1), R_1(j+2))
-        # and v = (R_2(j+2), R_2(j+1)) over j.
-        if dense:
-            self.gram_left = zf[29:47].reshape(3, 2, 3, m)
-            self.gram_right = zf[47:65].reshape(3, 2, 3, m)
-            self.u, self.v = zf[65:71].reshape(2, 3, m), zf[71:77].reshape(2, 3, m)
-            self.row0 = zf[77:80]
-        else:
-            self.gram_left = z[:, None, 0:3]
-            shape, strides = (3, 2, 3, m), (5 * m * step, m * step, m * step, step)
-            self.gram_right = _strided(zf, 0, shape, strides)
-            self.u = _strided(zf, 6 * m * step, (2, 3, m), (m * step, m * step, step))
-            self.v = _strided(zf, 12 * m * step, (2, 3, m), (-m * step, m * step, step))
-            self.row0 = z[0, 0:3]
+        # Small blocks run their branches on every row (see _DENSE); the layout is the same.
+        self.dense = m <= _DENSE
+        self.zf = zf = np.empty((len(_ENTRIES), m))
+        self.wide_entries = np.empty((9, m), dtype=wide)
+        self.x, self.y, self.diag = self.wide_entries.reshape(3, 3, m)
+        # gram_right[i, d, j] = R_i(j+d); gram_left[i, 0, j] = R_ij, broadcast over d:
+        # gram[d, j] = sum_i R_ij R_i(j+d). det R = sum_j R_0j (u_0j v_0j - u_1j v_1j).
+        self.gram_right = zf[9:27].reshape(3, 2, 3, m)
+        self.gram_left = self.gram_right[:, 0:1]
+        self.row0 = self.gram_right[0, 0]
+        self.u, self.v = zf[27:33].reshape(2, 3, m), zf[33:39].reshape(2, 3, m)
         # The wide rows: a = vee(R - R^T), phi, t = tr R - 1, sn = |a|, f, and the squares of
         # a over f (which is written after them).
         buf = np.empty((9, m), dtype=wide)
@@ -447,30 +392,11 @@ class _Scratch:
         return self.m == m and self.wide == _WIDE
 
 
-def _strided(
-    base: NDArray[np.float64], offset: int, shape: tuple[int, ...], strides: tuple[int, ...]
-) -> NDArray[np.float64]:
-    """A view of base's memory (as numpy.lib.stride_tricks.as_strided, at a tenth of its cost)."""
-    view: NDArray[np.float64] = np.ndarray(shape, base.dtype, base, offset, strides)
-    return view
-
-
 def _gram_entries(r: NDArray[np.float64], s: _Scratch) -> NDArray[np.float64]:
     """Fill the scratch ``s`` with the entries of the (m, 3, 3) block ``r``; return the six
     $|R^T R - I|$ entries of each matrix, (2, 3, m) (a view into the scratch)."""
-    m = s.m
-    if m < _BLOCK:
-        r.reshape(m, 9).T.take(s.entries, axis=0, out=s.zf, mode="wrap")
-        if s.wide_entries is not None:
-            np.copyto(s.wide_entries, s.zf[20:29])
-    else:
-        # The same rows in four copies, without the transposed copy of the block that take()
-        # makes (a fifth of the scratch), where the memory a batch takes is bounded.
-        z, zf = s.z, s.zf
-        np.copyto(z[:, 0:3], r.transpose(1, 2, 0))
-        np.copyto(z[:, 3:5], z[:, 0:2])
-        np.copyto(zf[15:17], zf[2:6:3])
-        np.copyto(zf[19], zf[1])
+    r.reshape(s.m, 9).T.take(_ENTRIES, axis=0, out=s.zf, mode="wrap")
+    np.copyto(s.wide_entries, s.zf[0:9])
     # The six distinct entries of R^T R - I, dot products of columns summed over the rows in
     # order: gram[0, j] = |c_j|^2 - 1 and gram[1, j] = c_j . c_(j+1).
     gram: NDArray[np.float64] = s.gram
@@ -558,7 +484,7 @@ def _log_block(
     np.divide(phi, sn, out=f)
     # The least angle and trace say whether any row needs the branches below.
     least_phi, least_t = np.minimum.reduce(s.phi_t, axis=1)
-    dense = s.wide_entries is not None
+    dense = s.dense
     if least_phi < _SMALL_ANGLE:
         # Small angles: f from sin(phi) alone, without the trace (see _SMALL_ANGLE).
         small = Rows(phi < s.small, dense=dense)
