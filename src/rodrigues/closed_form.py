@@ -33,8 +33,7 @@ rounding error; integer input is promoted to ``float64``. Everything else is ref
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -139,7 +138,9 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     elif w.size <= 3 * _FEW and w.dtype == np.float64:
         vectors = w.reshape(-1, 3).tolist()
         # (a NaN fails its comparison and takes the batch path, which refuses it)
-        if all(abs(a) <= _HUGE and abs(b) <= _HUGE and abs(c) <= _HUGE for a, b, c in vectors):
+        if all(
+            abs(w0) <= _HUGE and abs(w1) <= _HUGE and abs(w2) <= _HUGE for w0, w1, w2 in vectors
+        ):
             return np.array([_exp_one(*v) for v in vectors]).reshape((*w.shape[:-1], 3, 3))
     return _exp_batch(w)
 
@@ -147,130 +148,6 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
 # Up to this many float64 vectors are evaluated one by one on Python floats (`_exp_one`):
 # below it that costs less than the kernel's few dozen ufunc calls on the whole batch.
 _FEW = 8
-# The sum of the squares of omega's components may overflow only where one is above 2^511
-# in size (the largest |omega_i| of a block tells, and a NaN makes it NaN).
-_HUGE = 2.0**511
-_TINIEST = float(np.finfo(np.float64).smallest_subnormal)
-
-
-# Rodrigues' formula from the Gibbs vector, each equation written once, with arithmetic
-# operators: its arguments are either Python floats (one vector, component by component) or
-# (m,) and (3, m) rows of a block (the rows i, and i + 1, i + 2 cyclically, for the
-# components i); `ops` holds the few functions that are not operators, for the one or the
-# other. Every vector thus takes the same operations, in the same order, alone and in any
-# batch: the same bits.
-
-
-class _Ops(NamedTuple):
-    """What the formula needs beyond operators: a few functions, and its constants (Python
-    floats for Python floats; 0-d arrays for rows, which a ufunc takes about as fast as an
-    array, where a Python float costs a scalar conversion on every call)."""
-
-    sqrt: Callable[[Any], Any]
-    tan: Callable[[Any], Any]
-    fmax: Callable[[Any, Any], Any]
-    minimum: Callable[[Any, Any], Any]
-    copysign: Callable[[Any, Any], Any]
-    half: Any
-    one: Any
-    two: Any
-    tiniest: Any
-
-
-def _scalar_tan(h: float) -> float:
-    # numpy's tan h is h itself below 2^-27 (the relative correction h^2/3 is under 2^-55):
-    # skipped there, where it could underflow under a caller's errstate for a subnormal h.
-    return h if h < _TINY else float(np.tan(h))
-
-
-_CONSTANTS = (0.5, 1.0, 2.0, _TINIEST)
-_FLOATS = _Ops(math.sqrt, _scalar_tan, max, min, math.copysign, *_CONSTANTS)
-_ROWS = _Ops(np.sqrt, np.tan, np.fmax, np.minimum, np.copysign, *map(np.array, _CONSTANTS))
-
-
-def _angle(w0: Any, w1: Any, w2: Any, ops: _Ops) -> Any:
-    """phi = |omega| = sqrt((w_0^2 + w_1^2) + w_2^2), for components up to 2^511 in size."""
-    return ops.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
-
-
-def _gibbs_factor(phi: Any, ops: _Ops) -> Any:
-    """tan(h)/h with h = phi/2 (raised to the smallest subnormal where it is 0, where tan h / h
-    is 1 too): twice the Gibbs vector is u = (tan(h)/h) omega = 2 tan(phi/2) n
-    (eq:stable-coefficients). Below h = 2^-27, tan h = h: no division by a tiny angle."""
-    h = ops.fmax(phi * ops.half, ops.tiniest)
-    return ops.tan(h) / h
-
-
-def _gibbs(w_i: Any, factor: Any, ops: _Ops) -> tuple[Any, Any, Any]:
-    """u_i = 2 g_i, the Gibbs vector's component g_i = u_i / 2, and s_i = 2 g_i^2."""
-    u_i = factor * w_i
-    g_i = u_i * ops.half
-    return u_i, g_i, g_i * u_i
-
-
-def _diagonal(s_i: Any, s_j: Any, s_k: Any, u_i: Any, ops: _Ops) -> tuple[Any, Any]:
-    """R_ii and l_i = 2 e g_i (eq:rodrigues-entries), from s = 2 g^2 of the components i, j, k.
-
-    X_i = s_j + s_k = 2(g_j^2 + g_k^2), Y_i = 2 + s_i = 2(1 + g_i^2), and
-    e_i = 2/(X_i + Y_i) = 1/(1 + g.g) = cos^2(phi/2), formed for each i from the same X_i and
-    Y_i as the diagonal: that consistency halves its worst error. R_ii = 1 - e X_i = e Y_i - 1:
-    subtracting the smaller of e X_i, e Y_i from 1 halves the rounding error of either plain
-    form (1 - e X near pi, e Y - 1 near 0), and Y_i - X_i carries the sign.
-    """
-    x_i = s_j + s_k
-    y_i = s_i + ops.two
-    e_i = ops.two / (x_i + y_i)
-    return ops.copysign(ops.one - ops.minimum(x_i, y_i) * e_i, y_i - x_i), u_i * e_i
-
-
-def _off_diagonal(l_i: Any, g_j: Any, l_k: Any) -> tuple[Any, Any]:
-    """R_ij and R_ji for (i, j, k) cyclic (eq:rodrigues-entries): p = 2e g_i g_j -/+ 2e g_k."""
-    p = l_i * g_j
-    return p - l_k, p + l_k
-
-
-def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
-    """The entries of R, row by row, for one vector of components up to 2^511 in size, in
-    Python floats (which neither warn nor raise on underflow, whatever numpy's error state)."""
-    phi = _angle(w0, w1, w2, _FLOATS)
-    factor = _gibbs_factor(phi, _FLOATS)  # eq:stable-coefficients
-    u0, g0, s0 = _gibbs(w0, factor, _FLOATS)
-    u1, g1, s1 = _gibbs(w1, factor, _FLOATS)
-    u2, g2, s2 = _gibbs(w2, factor, _FLOATS)
-    r00, l0 = _diagonal(s0, s1, s2, u0, _FLOATS)  # eq:rodrigues-entries
-    r11, l1 = _diagonal(s1, s2, s0, u1, _FLOATS)
-    r22, l2 = _diagonal(s2, s0, s1, u2, _FLOATS)
-    r01, r10 = _off_diagonal(l0, g1, l2)
-    r12, r21 = _off_diagonal(l1, g2, l0)
-    r20, r02 = _off_diagonal(l2, g0, l1)
-    return [r00, r01, r02, r10, r11, r12, r20, r21, r22]
-
-
-def _exp_kernel(
-    block: NDArray[np.float64], s: _ExpScratch, res: NDArray[np.floating[Any]]
-) -> None:
-    r"""`_exp_one()` for an (m, 3) block of float64 vectors, into the (9, m) ``res``, row
-    $3i + j$ the entries $R_{ij}$: each equation once on the rows of all three components."""
-    # The components as contiguous rows, the first two again: w[j] = w_(i+1), w[k] = w_(i+2).
-    w = block.T.take(_CYCLIC, axis=0, out=s.w, mode="wrap")
-    if _LARGEST(np.absolute(w[0:3], out=s.abs_w), None) <= _HUGE:
-        phi = _angle(w[0], w[1], w[2], _ROWS)
-    else:
-        phi = _angle_of_huge(w[0:3])
-    factor = _gibbs_factor(phi, _ROWS)  # eq:stable-coefficients
-    u, g, sq = _gibbs(w, factor, _ROWS)
-    diag, lin = _diagonal(sq[0:3], sq[1:4], sq[2:5], u[0:3], _ROWS)  # eq:rodrigues-entries
-    upper, lower = _off_diagonal(lin, g[1:4], lin.take(_K, axis=0))
-    np.copyto(res[0::4], diag)
-    res[_UPPER] = upper
-    res[_LOWER] = lower
-
-
-# The components i, i + 1, i + 2 (cyclically) of i = 0, 1, 2 as rows w[0:3], w[1:4], w[2:5]
-# of _CYCLIC; k = i + 2 as _K; and the rows of the output that take R_ij and R_ji for them.
-_CYCLIC, _K = np.array([0, 1, 2, 0, 1]), np.array([2, 0, 1])
-_UPPER, _LOWER = np.array([1, 5, 6]), np.array([3, 7, 2])
-_LARGEST = np.maximum.reduce
 
 
 def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
@@ -288,34 +165,160 @@ def _exp_batch(w: NDArray[np.floating[Any]]) -> NDArray[np.floating[Any]]:
     return rows.reshape((*w.shape[:-1], 3, 3))
 
 
-# Vectors per block: the block's temporaries and output stay in the L2 cache, and the
+# Vectors per block: the scratch rows and the block's output stay in the L2 cache, and the
 # kernel's few dozen ufunc calls per block cost little against its arithmetic.
-_BLOCK = 3072
+_BLOCK = 4096
 # Batches of up to this many vectors are written straight into (a transposed view of) the
 # output; larger ones into contiguous rows copied over (see _engine.batched).
 _DIRECT = 256
 
 
 class _ExpScratch:
-    """The buffers of `_exp_kernel()` for blocks of m vectors: the block's components as
-    rows (cyclically extended), and their sizes. (The formula's quantities are its own
-    results.)"""
+    r"""The buffers of `_exp_kernel()` for blocks of m vectors, one (m,) row a quantity.
 
-    __slots__ = ("abs_w", "m", "w")
+    Cyclic index pairs $(j, k)$ are slices: $\mathbf u$ has a fourth row $u_3 = u_0$ and
+    $\mathbf g = \mathbf u / 2$ has $g_3 = g_0$, read as ``g_next`` $= (g_1, g_2, g_3)$.
+    """
+
+    __slots__ = (
+        *("abs_w", "d", "e", "g", "g4", "g_next", "m", "phi", "s", "s_0", "s_1", "s_2", "s_21"),
+        *("sq", "tan_h", "u", "u_0", "u3", "u4"),
+        *("x", "x_0", "x_1", "x_12", "x_20", "y", "y_01", "y_2"),
+    )
 
     def __init__(self, m: int) -> None:
         self.m = m
-        self.w = np.empty((len(_CYCLIC), m))
-        self.abs_w = np.empty((3, m))
+        buf = np.empty((23, m))
+        # |omega_i|, then omega_i^2, then e_i (each once the one before is read).
+        self.abs_w = self.sq = self.e = buf[0:3]
+        self.phi, self.tan_h = buf[3], buf[4]
+        self.u, self.u_0, self.u3, self.u4 = buf[5:8], buf[5], buf[8], buf[5:9]
+        self.g, self.g4, self.g_next = buf[9:12], buf[9:13], buf[10:13]
+        self.s, self.s_0, self.s_1, self.s_2 = buf[13:16], buf[13], buf[14], buf[15]
+        self.s_21, self.d = buf[15:13:-1], buf[13:16]
+        self.x, self.x_0, self.x_12 = buf[16:19], buf[16], buf[17:19]
+        self.x_1, self.x_20 = buf[17], buf[18:15:-2]
+        self.y, self.y_01, self.y_2 = buf[19:22], buf[19:21], buf[21]
 
     def fits(self, m: int) -> bool:
         return self.m == m
+        # (row 22 is spare)
 
 
-def _angle_of_huge(wt: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The norms of a (3, m) block with a component above 2^511 in size (or not finite):
-    refuse non-finite input, and give the rows whose squares overflowed their exactly scaled
-    norm.
+# Constants as 0-d arrays: a ufunc takes them about as fast as an array operand, where a
+# Python float costs a scalar conversion on every call.
+_HALF = np.array(0.5)
+_ONE = np.array(1.0)
+_TWO = np.array(2.0)
+_SMALLEST = np.array(float(np.finfo(np.float64).smallest_subnormal))
+# The sum of the squares of omega's components may overflow only where one is above 2^511
+# in size (the largest |omega_i| of a block tells, and a NaN makes it NaN).
+_HUGE = 2.0**511
+_LARGEST = np.maximum.reduce
+
+
+def _exp_kernel(
+    block: NDArray[np.float64], s: _ExpScratch, res: NDArray[np.floating[Any]]
+) -> None:
+    r"""Rodrigues' formula for an (m, 3) block of float64 vectors, into the (9, m) ``res``,
+    row $3i + j$ the entries $R_{ij}$: \eqref{eq:rodrigues} with the coefficients of
+    \eqref{eq:stable-coefficients}, from the Gibbs vector.
+
+    Every vector takes the same operations whatever its angle and whatever the size of its
+    batch, so a vector gets the same bits alone and in any batch; `_exp_one()` is the same
+    operations on Python floats.
+    """
+    wt = block.T
+    # (Each ufunc writes to its last positional argument: cheaper than out= on small blocks.)
+    # phi = |omega|, the rotation angle (exactly scaled where the squares would overflow).
+    np.absolute(wt, s.abs_w)
+    if _LARGEST(s.abs_w, None) <= _HUGE:
+        _angle(wt, s)
+    else:
+        _angle_of_huge(wt, s)
+    # h = phi/2, raised to the smallest subnormal where it is 0 (tan h / h is 1 there too).
+    h = s.phi
+    np.multiply(s.phi, _HALF, h)
+    np.fmax(h, _SMALLEST, h)
+    # u = (tan h / h) omega = 2 g, twice the Gibbs vector g = tan(phi/2) n
+    # (eq:stable-coefficients). Below h = 2^-27 numpy's tan h is h itself (the relative
+    # correction h^2/3 is under 2^-55): u = omega exactly, no division by a tiny angle.
+    np.tan(h, s.tan_h)
+    np.divide(s.tan_h, h, s.tan_h)
+    np.multiply(s.tan_h, wt, s.u)
+    np.copyto(s.u3, s.u_0)
+    # g = u/2, the Gibbs vector itself (and g_3 = g_0).
+    np.multiply(s.u4, _HALF, s.g4)
+    # s_i = 2 g_i^2; X_i = s_j + s_k = 2(g_j^2 + g_k^2), Y_i = 2 + s_i = 2(1 + g_i^2).
+    np.multiply(s.g, s.u, s.s)
+    np.add(s.s_1, s.s_2, s.x_0)
+    np.add(s.s_0, s.s_21, s.x_12)
+    np.add(s.s, _TWO, s.y)
+    # e_i = 2/(X_i + Y_i) = 1/(1 + g.g) = cos^2(phi/2), formed for each i from the same X_i
+    # and Y_i as the diagonal below: that consistency halves the diagonal's worst error.
+    np.add(s.x, s.y, s.e)
+    np.divide(_TWO, s.e, s.e)
+    # Diagonal (eq:rodrigues-entries): R_ii = 1 - e X_i = e Y_i - 1. Subtracting the smaller
+    # of e X_i, e Y_i from 1 halves the rounding error of either plain form (1 - e X near pi,
+    # e Y - 1 near 0), and Y_i - X_i carries the sign.
+    np.subtract(s.y, s.x, s.d)
+    np.minimum(s.x, s.y, out=s.y)
+    np.multiply(s.y, s.e, s.y)
+    np.subtract(_ONE, s.y, s.y)
+    np.copysign(s.y, s.d, res[0::4])
+    # Off the diagonal (eq:rodrigues-entries): l_i = e_i u_i = 2 e g_i, the products
+    # p_ij = l_i g_j = 2e g_i g_j, and R_ij = p_ij -/+ l_k (over x and y, no longer needed).
+    lin, p = s.x, s.y
+    np.multiply(s.u, s.e, lin)
+    np.multiply(lin, s.g_next, p)
+    np.subtract(s.y_01, s.x_20, res[1:6:4])  # R_01 = p_01 - l_2, R_12 = p_12 - l_0
+    np.add(s.y_01, s.x_20, res[3:8:4])  # R_10, R_21
+    np.add(s.y_2, s.x_1, res[2])  # R_02 = p_20 + l_1
+    np.subtract(s.y_2, s.x_1, res[6])  # R_20
+
+
+def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
+    """`_exp_kernel()` for one vector of components at most 2^511 in size, in Python floats:
+    the same operations in the same order (numpy's own tangent, IEEE arithmetic and square
+    root), so the same bits, without the cost of some forty ufunc calls on one element
+    (tests/library/test_bitwise.py holds the two to the same bits). Python floats neither
+    warn nor raise on underflow, whatever numpy's error state."""
+    phi = math.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
+    h = max(phi * 0.5, _TINIEST)
+    # numpy's tan h is h itself below 2^-27 (see _exp_kernel), where it would underflow
+    # for a subnormal h under a caller's errstate
+    k = (h if h < _TINY else float(np.tan(h))) / h
+    # u = 2g, g = c the Gibbs vector (eq:stable-coefficients)
+    u0, u1, u2 = k * w0, k * w1, k * w2
+    c0, c1, c2 = u0 * 0.5, u1 * 0.5, u2 * 0.5
+    s0, s1, s2 = c0 * u0, c1 * u1, c2 * u2
+    x0, x1, x2 = s1 + s2, s0 + s2, s0 + s1
+    y0, y1, y2 = s0 + 2.0, s1 + 2.0, s2 + 2.0
+    e0, e1, e2 = 2.0 / (x0 + y0), 2.0 / (x1 + y1), 2.0 / (x2 + y2)
+    # eq:rodrigues-entries, the diagonal and the rest
+    r00 = math.copysign(1.0 - min(x0, y0) * e0, y0 - x0)
+    r11 = math.copysign(1.0 - min(x1, y1) * e1, y1 - x1)
+    r22 = math.copysign(1.0 - min(x2, y2) * e2, y2 - x2)
+    l0, l1, l2 = u0 * e0, u1 * e1, u2 * e2
+    p0, p1, p2 = l0 * c1, l1 * c2, l2 * c0
+    return [r00, p0 - l2, p2 + l1, p0 + l2, r11, p1 - l0, p2 - l1, p1 + l0, r22]
+
+
+_TINIEST = float(np.finfo(np.float64).smallest_subnormal)
+
+
+def _angle(wt: NDArray[np.float64], s: _ExpScratch) -> None:
+    """phi = sqrt((w_0^2 + w_1^2) + w_2^2) for a (3, m) block, into the scratch's row phi."""
+    sq = s.sq
+    np.multiply(wt, wt, sq)
+    np.add(sq[0], sq[1], s.phi)
+    np.add(s.phi, sq[2], s.phi)
+    np.sqrt(s.phi, s.phi)
+
+
+def _angle_of_huge(wt: NDArray[np.float64], s: _ExpScratch) -> None:
+    """The norms of a block with a component above 2^511 in size (or not finite): refuse
+    non-finite input, and give the rows whose squares overflowed their exactly scaled norm.
 
     Which rows are redone depends on each row alone (its own squares overflowed), so a
     vector gets the same bits in any batch and alone.
@@ -327,16 +330,15 @@ def _angle_of_huge(wt: NDArray[np.float64]) -> NDArray[np.float64]:
         j = int(np.flatnonzero(bad[:, row])[0])
         raise RowError(row, f"omega must be finite; got {wt[j, row]}{{where}}", (j,))
     with np.errstate(over="ignore"):
-        phi: NDArray[np.float64] = _angle(wt[0], wt[1], wt[2], _ROWS)
-    rows = np.flatnonzero(~(phi < np.inf))
+        _angle(wt, s)
+    rows = np.flatnonzero(~(s.phi < np.inf))
     if not rows.size:
-        return phi
+        return
     norm, _ = norm_scaled(np.ascontiguousarray(wt[:, rows].T))
     if not np.isfinite(norm).all():
         row = int(rows[np.flatnonzero(~np.isfinite(norm))[0]])
         raise RowError(row, norm_overflow_message("omega", where="{where}"))
-    phi[rows] = norm
-    return phi
+    s.phi[rows] = norm
 
 
 @numpy_defaults
