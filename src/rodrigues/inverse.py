@@ -454,23 +454,21 @@ def _log_block(
     """out = the principal rotation vectors of an (m, 3, 3) block of ``float64`` rotations.
 
     ``s`` is the scratch as `_check_rotation_block()` left it, with the block's entries as
-    rows; ``gram_max`` is the largest $|R^T R - I|$ entry of the block, which bounds how far
-    its matrices are from rotations. Evaluated in ``_WIDE`` (see
-    `log()`): the entries are widened as the ufuncs read them, and each component is rounded
-    once, on the way into ``out``.
+    rows (the ones it reads already in ``_WIDE``); ``gram_max`` is the largest $|R^T R - I|$
+    entry of the block, which bounds how far its matrices are from rotations. Evaluated in
+    ``_WIDE`` (see `log()`), each component rounded once, on the way into ``out``.
     """
     a, t, sn, phi, f = s.a, s.t, s.sn, s.phi, s.f
-    wide = s.wide
     # a = vee(R - R^T) = 2 sin(phi) n (eq:log-parts).
-    np.subtract(s.x, s.y, out=a, dtype=wide)
+    np.subtract(s.x, s.y, out=a)
     # t = tr R - 1 = 2 cos(phi) (eq:trace). In long double the three float64 diagonal entries
     # add up with errors of order 2^-64; where long double is float64 itself, t is summed as
     # 2 + sum (R_ii - 1) instead: each R_ii - 1 is exact (Sterbenz) for R_ii >= 1/2, so the
     # trace's rounding is then that of 1 - cos(phi), not of 3.
     if _WIDE_IS_WIDER:
-        np.add.reduce(s.diag, axis=0, dtype=wide, out=t, initial=-1.0)
+        np.add.reduce(s.diag, axis=0, out=t, initial=-1.0)
     else:
-        np.subtract(s.diag, s.one, out=s.trace_tmp, dtype=wide)
+        np.subtract(s.diag, s.one, out=s.trace_tmp)
         np.add.reduce(s.trace_tmp, axis=0, out=t)
         np.add(t, s.two, out=t)
     # sn = |a| = 2 sin(phi)
