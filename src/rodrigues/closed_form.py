@@ -107,7 +107,8 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     the batch), and a batch of up to 8 ``float64`` vectors with components up to $2^{511}$ in
     size (a single vector included) runs the same operations, in the same order, on Python
     floats (with numpy's own tangent), which skips the fixed cost of some thirty ufunc calls.
-    The tests hold the two to the same bits.
+    These are two codes written to the same operations in the same order; the tests compare
+    them bit for bit over every regime of angles and magnitudes.
 
     References
     ----------
@@ -280,9 +281,17 @@ def _exp_kernel(
 def _exp_one(w0: float, w1: float, w2: float) -> list[float]:
     """`_exp_kernel()` for one vector of components at most 2^511 in size, in Python floats:
     the same operations in the same order (numpy's own tangent, IEEE arithmetic and square
-    root), so the same bits, without the cost of some forty ufunc calls on one element
-    (tests/library/test_bitwise.py holds the two to the same bits). Python floats neither
-    warn nor raise on underflow, whatever numpy's error state."""
+    root), so the same bits, without the cost of some forty ufunc calls on one element.
+    Python floats neither warn nor raise on underflow, whatever numpy's error state.
+
+    This restates the kernel line for line: with `rodrigues.inverse._log_one`, the library's
+    one exception to "one formula is written once" (see CONTRIBUTING.md). A change to either
+    is made to both. What holds them together is `tests/library/test_bitwise.py`, in
+    `test_one_vector_takes_the_python_float_path_with_the_batch_bits` (some 25 000 vectors of
+    every regime through this function, the batch path patched to fail, each against its row
+    of one batched call), and in the batches of mixed regimes whose every row is compared
+    with the single call.
+    """
     phi = math.sqrt((w0 * w0 + w1 * w1) + w2 * w2)
     h = max(phi * 0.5, _TINIEST)
     # numpy's tan h is h itself below 2^-27 (see _exp_kernel), where it would underflow

@@ -189,7 +189,8 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     ``log(R[None])[0]`` are the same bits: a single ``float64`` matrix runs the batch
     kernel's operations, in the same order, on Python floats and ``longdouble`` scalars
     (the batch kernel itself where the matrix is refused or the sign at a half turn is in
-    doubt), and the tests hold the two to the same bits. Batches are evaluated in blocks of
+    doubt): two codes written to the same operations in the same order, which the tests
+    compare bit for bit over every branch. Batches are evaluated in blocks of
     a fifteenth of the batch (from 1024 to 4096 matrices) with preallocated buffers, so that
     the temporary memory stays below about twice the output; the branches for small angles and
     half turns run only where a row of the block needs them. At a half turn the sign test
@@ -256,11 +257,19 @@ def _log_kernel(
 
 
 def _log_one(r: NDArray[np.float64], tol: float) -> NDArray[np.float64] | None:
-    r"""`_log_kernel()` for one float64 rotation below the half-turn branch, on Python floats
-    (the check) and long double scalars (the logarithm): the same operations in the same
-    order, so the same bits, without the fixed cost of some sixty ufunc calls on one matrix
-    (tests/library/test_bitwise.py holds the two to the same bits). None where the batch
-    kernel is needed: a matrix refused (for the message) or near a half turn.
+    r"""`_log_kernel()` for one float64 rotation, on Python floats (the check) and long
+    double scalars (the logarithm): the same operations in the same order, so the same bits,
+    without the fixed cost of some sixty ufunc calls on one matrix.
+    None where the batch kernel is needed: a matrix refused (for the message) or near a half
+    turn with its sign in doubt.
+
+    This restates the kernel line for line: with `rodrigues.closed_form._exp_one`, the library's
+    one exception to "one formula is written once" (see CONTRIBUTING.md). A change to either
+    is made to both. What holds them together is `tests/library/test_bitwise.py`, in
+    `test_one_matrix_takes_the_scalar_path_with_the_batch_bits` (6500 rotations, every
+    branch, each against its row of one batched call, and counted: nearly all, and over 500
+    of each branch, must come through here), and in the batches of mixed rotations whose
+    every row is compared with the single call.
     """
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = r.tolist()
     # R^T R - I, entry by entry: |c_j|^2 - 1 and c_j . c_(j+1) for the columns c_j, summed

@@ -131,11 +131,17 @@ def test_one_vector_takes_the_python_float_path_with_the_batch_bits(
         assert same_bits(exp(w[i]), batched[i]), (i, w[i])
 
 
-def test_one_matrix_takes_the_scalar_path_with_the_batch_bits() -> None:
+@pytest.mark.skipif(
+    not inverse._WIDE_IS_WIDER, reason="the scalar path runs only where long double is wider"
+)
+def test_one_matrix_takes_the_scalar_path_with_the_batch_bits(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     # A single float64 rotation is evaluated on Python floats and long double scalars unless
     # it is refused or its half-turn sign is in doubt: the same operations in the same order
     # as the batch kernel, so the same bits, over every branch (small angles, moderate ones,
-    # near pi, exact half turns) and many random rotations.
+    # near pi, exact half turns) and many random rotations. Counted, so that a scalar path
+    # that gave up on every matrix (and left them all to the kernel) would fail.
     rng = np.random.default_rng(21)
     n = unit(rng, 6000)
     angles = np.concatenate(
@@ -148,5 +154,20 @@ def test_one_matrix_takes_the_scalar_path_with_the_batch_bits() -> None:
     )
     r = np.concatenate([exp(n * angles[:, None]), mixed_rotations(500, seed=9)])
     batched = log(r)
+    scalar_path = inverse._log_one
+    taken = {"small": 0, "moderate": 0, "near pi": 0}
+
+    def counted(matrix: np.ndarray, tol: float) -> np.ndarray | None:
+        result = scalar_path(matrix, tol)
+        if result is not None:
+            phi = float(np.linalg.norm(result))
+            kind = "small" if phi < np.pi / 6 else "moderate" if phi < 2 * np.pi / 3 else "near pi"
+            taken[kind] += 1
+        return result
+
+    monkeypatch.setattr(inverse, "_log_one", counted)
     for i in range(len(r)):
         assert same_bits(log(r[i]), batched[i]), (i, r[i])
+    # Nearly all of them on the scalar path, and every branch of it.
+    assert sum(taken.values()) > 0.95 * len(r), taken
+    assert min(taken.values()) > 500, taken
