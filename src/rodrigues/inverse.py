@@ -348,9 +348,9 @@ _NEAR_PI_COLUMNS = np.array([[0, 5, 4], [5, 1, 3], [4, 3, 2]])
 
 
 class _Scratch:
-    """The buffers of `log()` for blocks of m matrices, named views into them (every one a
-    run of contiguous rows), and its constants as 0-d arrays of the working dtype (cheaper
-    operands than Python floats)."""
+    """The buffers of `log()` for blocks of m matrices, one layout for every m; named views
+    into them (plain slices of whole rows); and its constants as 0-d arrays of the working
+    dtype (cheaper operands than Python floats)."""
 
     __slots__ = (
         *("a", "dense", "det", "diag", "f", "gram", "gram_left", "gram_right", "half", "m"),
