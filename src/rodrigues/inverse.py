@@ -72,8 +72,9 @@ _WIDE_IS_WIDER = np.finfo(_WIDE).nmant > np.finfo(np.float64).nmant
 
 # Matrices per block: a fifteenth of the batch (the scratch, 600 bytes a matrix, and the
 # transposed copy of the block that take() makes, 72, then stay below twice the output, 24
-# bytes a matrix), within bounds: the kernel's sixty or so ufunc calls per block cost little
-# against 1024 matrices, and 4096 stay in the L2 cache.
+# bytes a matrix, once the batch has more than 15 * 1024 matrices), within bounds: the
+# kernel's sixty or so ufunc calls per block cost little against 1024 matrices, and 4096
+# stay in the L2 cache.
 _BLOCK = 1024
 _BLOCK_MAX = 4096
 # In blocks of up to this many matrices the branches for small angles and half turns run on
@@ -190,10 +191,11 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     kernel's operations, in the same order, on Python floats and ``longdouble`` scalars
     (the batch kernel itself where the matrix is refused or the sign at a half turn is in
     doubt): two codes written to the same operations in the same order, which the tests
-    compare bit for bit over every branch. Batches are evaluated in blocks of
-    a fifteenth of the batch (from 1024 to 4096 matrices) with preallocated buffers, so that
-    the temporary memory stays below about twice the output; the branches for small angles and
-    half turns run only where a row of the block needs them. At a half turn the sign test
+    compare bit for bit over every branch. Batches are evaluated in blocks of a fifteenth of
+    the batch (from 1024 to 4096 matrices) with preallocated buffers, so that the temporary
+    memory stays below about twice the output for batches of more than 15 360 matrices (and
+    below about 0.7 MB for smaller ones); the branches for small angles and half turns run
+    only where a row of the block needs them. At a half turn the sign test
     needs the nearest rotation's skew part, which is of the size of a rounding error: it is
     evaluated in double-double arithmetic, so that exact half turns cost a small multiple of
     other rotations, and exact rational arithmetic is
