@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import signal
 import sys
+import threading
 import time
 from collections.abc import Callable
 from types import FrameType
@@ -139,3 +140,30 @@ def test_a_signal_handler_calling_the_function_mid_call(case: str) -> None:
         signal.signal(signal.SIGALRM, previous)
     assert handled >= 20, f"the timer hardly fired ({handled} times)"
     assert (wrong_outer, wrong_inner) == (0, 0)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_first_calls_on_new_threads_have_the_main_threads_bits(case: str) -> None:
+    # Scratch and constants are kept per thread: a thread's first call builds its own, and
+    # threads running at once never share them. Each thread's results (its first call
+    # included, and a single matrix or vector) are held to the main thread's, bit for bit.
+    function, outer, inner = CASES[case]
+    inputs = [outer, inner, outer[0], *[outer] * 5]
+    want = [function(x) for x in inputs]
+    results: list[list[Array] | BaseException] = []
+
+    def work() -> None:
+        try:
+            results.append([function(x) for x in inputs])
+        except BaseException as error:  # noqa: BLE001 - handed to the main thread
+            results.append(error)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert len(results) == 4
+    for got in results:
+        assert not isinstance(got, BaseException), repr(got)
+        assert all(same_bits(g, w) for g, w in zip(got, want, strict=True))
