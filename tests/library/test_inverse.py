@@ -217,6 +217,20 @@ def test_log_refuses_non_orthogonal_and_says_how_far() -> None:
         log(batch)
 
 
+@pytest.mark.parametrize("n", [1, 5, 100, 3000])
+def test_log_refuses_matrices_shrunk_from_a_rotation(n: int) -> None:
+    # 0.999 R has R^T R - I = -0.001998 I: every entry of the difference at most 0 (and det
+    # 0.997 > 0). The check bounds |R^T R - I|, so a deviation of either sign is refused;
+    # alone, and in batches of small and large blocks, wherever in the batch it stands.
+    w = np.random.default_rng(n).normal(size=(n, 3))
+    r = exp(w)
+    bad = n // 2
+    r[bad] *= 0.999
+    where = rf" at index \({bad},\)" if n > 1 else ""
+    with pytest.raises(ValueError, match=rf"max \|R\^T R - I\| = 0.002 exceeds .*{where}"):
+        log(r[0] if n == 1 else r)
+
+
 def test_log_atol() -> None:
     r = exp([0.3, 0.2, 0.1])
     spoiled = r + 1e-6
