@@ -8,8 +8,9 @@ D. H. Bailey, "Algorithms for quad-double precision floating point arithmetic", 
 (2001). Written with arithmetic operators only (and ``numpy.ldexp``, ``numpy.sqrt``), so that
 each function serves numpy arrays and Python floats alike, with the same roundings: the
 truncation error of `rodrigues.error` and the half-turn sign of `rodrigues.inverse` use this
-one copy. The callers scale the operands to a modest range first, so the split cannot
-overflow.
+one copy, and the interactive figures' JavaScript port (docs/javascripts/interactive/numerics.js)
+is held to it bit for bit by tests/site/test_double_double_port.py. The callers scale the
+operands to a modest range first, so the split cannot overflow.
 """
 
 from __future__ import annotations

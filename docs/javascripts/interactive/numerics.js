@@ -1,13 +1,14 @@
 // The library's numbers in the browser: ports of rodrigues.error (truncation_error,
 // lagrange_bound, terms_needed), rodrigues.series (euler_partial_sums) and
 // rodrigues.closed_form.rotate, in float64, with the library's formulas in the library's order
-// of operations. tests/site/test_interactive.py holds every function here against the library.
+// of operations. tests/site/test_interactive.py holds every function here against the library,
+// and tests/site/test_double_double_port.py the double-double ones bit for bit.
 // JavaScript numbers are IEEE float64 like numpy's, so exact operations in the same order give
 // the same bits; Math.sin and Math.cos may differ from numpy's in the last bit.
 (function () {
   "use strict";
 
-  // Veltkamp's splitting constant for float64, 2^27 + 1 (error.py's _SPLIT).
+  // Veltkamp's splitting constant for float64, 2^27 + 1 (_double_double.py's SPLIT).
   const SPLIT = 134217729.0;
   // A tail is complete once what is left is below 2^-110 of it (error.py's _TAIL_STOP).
   const TAIL_STOP = 2 ** -110;
@@ -79,7 +80,8 @@
     return y * POW2[n + 1022];
   }
 
-  // --- double-double arithmetic (error.py's _two_sum ... _dd_abs_to_float) -----------------
+  // --- double-double arithmetic (rodrigues._double_double; held to it bit for bit by ---------
+  // tests/site/test_double_double_port.py)
 
   function twoSum(a, b) {
     const s = a + b;
@@ -409,5 +411,20 @@
     cross,
     rotate,
     EPS: 2 ** -52,
+    // the double-double functions, for the test that holds them to rodrigues._double_double
+    dd: {
+      SPLIT,
+      twoSum,
+      quickTwoSum,
+      split,
+      twoProd,
+      add: ddAdd,
+      neg: ddNeg,
+      mul: ddMul,
+      mulD: ddMulD,
+      divD: ddDivD,
+      ldexp: ddLdexp,
+      absToFloat: ddAbsToFloat,
+    },
   };
 })();
