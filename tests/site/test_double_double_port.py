@@ -92,7 +92,8 @@ def binades(rng: np.random.Generator, n: int, low: int, high: int) -> np.ndarray
 def specials(n: int) -> np.ndarray:
     """Zeros of both signs, subnormals, the smallest normal, powers of two, odd integers."""
     values = [0.0, -0.0, 5e-324, -5e-324, 1e-310, 2.2250738585072014e-308, 1.0, -1.0, 0.5,
-              3.0, 2.0**52 + 1, 2.0**-26, 2.0**27 + 1, math.pi, -math.e, 1e300, 2.0**-1022 * 3]  # fmt: skip
+              3.0, 2.0**52 + 1, 2.0**-26, 2.0**27 + 1, math.pi, -math.e, 1e300,
+              2.0**-1022 * 3]  # fmt: skip
     return np.resize(np.array(values), n)
 
 
