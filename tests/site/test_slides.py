@@ -20,6 +20,12 @@
   and shows the static figures, loaded, on one page.
 * Turning a phone from upright to landscape and back re-lays the deck out without a reload,
   and the interactive figure still answers its controls after it.
+* No slide and no speaker note says where on a page something is ("above", "below", "on the
+  left", "this page", "the note"): a slide shows no page around it.
+* On a 390 px phone the title slide is a cover: its text is centred in its page, which no
+  empty band of more than a third of it crosses (top-aligned, three quarters were empty).
+* Every text of every deck, equation numbers and links included, in both palettes, has the
+  site's 4.5:1 contrast (3:1 if large) against what is behind it, from the computed colours.
 """
 
 from __future__ import annotations
@@ -439,3 +445,164 @@ def test_turning_a_phone_relays_the_deck_out_without_a_reload(
         assert page.evaluate("window.sameDocument === true")
     finally:
         context.close()
+
+
+#: Words that place something on a page: a slide has no page around it. "above" and "below"
+#: before a number or a formula compare values; "on the left" after a formula multiplies.
+POSITIONAL_RE = re.compile(
+    r"\b(?:above|below)\b(?!\s*(?:MATH|[-\d]))|(?<!MATH )\b(?:on|to|at) the (?:left|right|top|bottom)\b"
+    r"|\b(?:left|right):|\bthis page\b|\bthe note\b|\bshown here\b",
+    re.IGNORECASE,
+)
+
+
+def slide_text(element: Any) -> str:
+    """An element's text as a reader meets it, each formula one word (MATH)."""
+    if "katex" in element.classes():
+        return " MATH "
+    return "".join(c if isinstance(c, str) else slide_text(c) for c in element.children)
+
+
+def test_no_slide_says_where_on_a_page_something_is(site: Any) -> None:
+    found = []
+    for deck in DECKS:
+        slides = site.page(deck).root.find_all("section")
+        assert slides, deck
+        for i, slide in enumerate(slides):
+            text = " ".join(slide_text(slide).split())
+            for match in POSITIONAL_RE.finditer(text):
+                where = text[max(0, match.start() - 60) : match.end() + 30]
+                found.append(f"{deck} slide {i}: ...{where}...")
+    assert not found, "\n".join(found)
+
+
+#: The cover's text boxes and the scroll view's page that holds it, on the phone.
+COVER_JS = """() => {
+  const cover = document.querySelector(".reveal .deck-cover")
+    || document.querySelector(".reveal .scroll-page section");
+  const page = cover.closest(".scroll-page").getBoundingClientRect();
+  const boxes = [...cover.children].map((e) => e.getBoundingClientRect());
+  return { top: page.top, bottom: page.bottom, first: Math.min(...boxes.map((b) => b.top)),
+           last: Math.max(...boxes.map((b) => b.bottom)) };
+}"""
+
+
+@pytest.mark.parametrize("deck", DECKS, ids=[Path(d).stem for d in DECKS])
+def test_the_title_slide_is_a_cover_on_a_phone(browser: Any, site_dir: Path, deck: str) -> None:
+    context = browser.new_context(viewport={"width": 390, "height": 844}, is_mobile=True)
+    try:
+        page = context.new_page()
+        page.goto((site_dir / deck).as_uri())
+        page.wait_for_function("window.Reveal && Reveal.isReady() && Reveal.isScrollView()")
+        box = page.evaluate(COVER_JS)
+        height = box["bottom"] - box["top"]
+        above, below = box["first"] - box["top"], box["bottom"] - box["last"]
+        assert max(above, below) <= height / 3, (deck, box)
+        assert abs(above - below) <= 0.1 * height, f"{deck}: not centred: {box}"
+    finally:
+        context.close()
+
+
+# Every text a deck shows, on every slide in turn, with its contrast against what is behind
+# it (WCAG 2's ratio from the computed colours, opacity and backgrounds) and the ratio it
+# needs: 4.5, or 3 for large text (24 px, or 18.66 px bold, as shown). Returns the shortfalls.
+CONTRAST_JS = """() => {
+  const parse = (text) => {
+    let m = /^rgba?\\(([\\d.]+),\\s*([\\d.]+),\\s*([\\d.]+)(?:,\\s*([\\d.]+))?\\)$/.exec(text);
+    if (m) return [+m[1] / 255, +m[2] / 255, +m[3] / 255, m[4] === undefined ? 1 : +m[4]];
+    m = /^color\\(srgb ([-\\d.e]+) ([-\\d.e]+) ([-\\d.e]+)(?: \\/ ([\\d.]+))?\\)$/.exec(text);
+    if (m) return [+m[1], +m[2], +m[3], m[4] === undefined ? 1 : +m[4]];
+    throw new Error(`a colour this check cannot read: ${text}`);
+  };
+  const over = (top, bottom) => {
+    const a = top[3];
+    return [0, 1, 2].map((i) => top[i] * a + bottom[i] * (1 - a)).concat([1]);
+  };
+  const luminance = (c) => {
+    const lin = c.slice(0, 3).map((v) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4));
+    return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2];
+  };
+  const ratio = (a, b) => {
+    const [hi, lo] = [luminance(a), luminance(b)].sort((x, y) => y - x);
+    return (hi + 0.05) / (lo + 0.05);
+  };
+  const viewport = document.querySelector(".reveal-viewport") || document.body;
+  const base = over(parse(getComputedStyle(viewport).backgroundColor), [1, 1, 1, 1]);
+  const behind = (element) => {
+    const layers = [];
+    for (let e = element; e && e !== viewport; e = e.parentElement) {
+      const c = parse(getComputedStyle(e).backgroundColor);
+      if (c[3] > 0) layers.push(c);
+      if (c[3] === 1) break;
+    }
+    return layers.reverse().reduce((bottom, top) => over(top, bottom), base);
+  };
+  const opacity = (element) => {
+    let o = 1;
+    for (let e = element; e && e !== viewport; e = e.parentElement) {
+      o *= parseFloat(getComputedStyle(e).opacity);
+    }
+    return o;
+  };
+  const scale = Reveal.getScale();
+  const short = [];
+  let checked = 0;
+  Reveal.configure({ transition: "none", backgroundTransition: "none" });
+  for (let i = 0; i < Reveal.getTotalSlides(); i++) {
+    Reveal.slide(i);
+    const slide = document.querySelector(".reveal .slides > section.present");
+    const walker = document.createTreeWalker(slide, NodeFilter.SHOW_TEXT);
+    const seen = new Set();
+    for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+      // KaTeX's glyphs take the colour of their formula, or of its number (.tag)
+      const inMath = node.parentElement.closest(".katex");
+      const element = inMath ? node.parentElement.closest(".tag") || inMath : node.parentElement;
+      if (!node.data.trim() || seen.has(element)) continue;
+      seen.add(element);
+      if (element.closest("aside.notes, .katex-mathml, script, style, .deck-static")) continue;
+      const box = element.getBoundingClientRect();
+      const style = getComputedStyle(element);
+      if (box.width === 0 || style.visibility === "hidden") continue;
+      const svg = element instanceof SVGElement;
+      const colour = parse(svg ? style.fill : style.color);
+      const fg = [...colour.slice(0, 3), colour[3] * opacity(element)];
+      const bg = behind(element);
+      const got = ratio(over(fg, bg), bg);
+      const size = parseFloat(style.fontSize) * scale;
+      const large = size >= 24 || (size >= 18.66 && parseInt(style.fontWeight, 10) >= 700);
+      const need = large ? 3 : 4.5;
+      checked += 1;
+      if (got < need) {
+        short.push({
+          slide: i,
+          text: node.data.trim().slice(0, 40),
+          where: element.tagName.toLowerCase() + "." + (element.getAttribute("class") || ""),
+          ratio: Math.round(got * 100) / 100,
+          need,
+          colour: svg ? style.fill : style.color,
+        });
+      }
+    }
+  }
+  Reveal.slide(0);
+  return { checked, short };
+}"""
+
+
+@pytest.mark.parametrize("palette", ["light", "dark"])
+def test_every_deck_s_text_has_the_site_s_contrast(
+    browser: Any, site_dir: Path, palette: str
+) -> None:
+    context = browser.new_context(viewport={"width": 1280, "height": 720}, color_scheme=palette)
+    short = []
+    try:
+        for deck in DECKS:
+            page, _, errors = open_deck(context, site_dir / deck)
+            result = page.evaluate(CONTRAST_JS)
+            page.close()
+            assert result["checked"] >= 40, (deck, result["checked"])
+            assert errors == [], errors
+            short += [f"{deck}: {s}" for s in result["short"]]
+    finally:
+        context.close()
+    assert not short, "\n".join(short[:30])

@@ -535,9 +535,11 @@ def deck(plan: dict[str, Any], index: int) -> str:
         for uri in taught
     )
     objectives = "".join(f"<li>{text}</li>" for uri in taught for text in _objectives(uri))
-    opening = _slide(
-        title,
-        f'<p class="slide-plan">{html.escape(str(plan["title"]))}</p><ul>{chapters}</ul>',
+    # The cover's own box, so that a phone's narrow slide can centre it in its page.
+    opening = (
+        f'<section><div class="deck-cover"><h2>{title}</h2>'
+        f'<p class="slide-plan">{html.escape(str(plan["title"]))}</p><ul>{chapters}</ul>'
+        "</div></section>"
     )
     goals = _slide("After this lecture you can", f'<ul class="slide-objectives">{objectives}</ul>')
     work = _slide(
@@ -580,6 +582,10 @@ TEMPLATE = """<!DOCTYPE html>
 <link rel="stylesheet" href="../{katex}">
 {styles}
 <style>
+/* The light theme's links (#2a76dd, 4.4:1 on white) darkened to the site's 4.5:1 and more. */
+@media (prefers-color-scheme: light) {{
+  :root {{ --r-link-color: #1a5fb4; --r-link-color-hover: #124a8c; }}
+}}
 .reveal h2 {{ font-size: 1.3em; text-transform: none; }}
 .reveal h2 small {{ font-size: 0.6em; opacity: 0.75; }}
 .reveal .slide-equation {{ margin: 0.6em 0; font-size: 0.8em; }}
@@ -600,12 +606,21 @@ TEMPLATE = """<!DOCTYPE html>
 .deck-narrow .reveal .slide-equation {{ font-size: 0.9em; }}
 .deck-narrow .reveal .katex-display {{ overflow-x: auto; overflow-y: hidden; padding: 0.1em 0; }}
 .deck-narrow .reveal .deck-figure img {{ max-width: 100%; max-height: 600px; }}
+/* The title slide on a phone: a cover, set large and centred in its page (top-aligned, its
+   few lines left most of the first screen empty). */
+.deck-narrow .reveal .deck-cover {{
+  display: flex; flex-direction: column; justify-content: center; height: 100%;
+}}
+.deck-narrow .reveal .deck-cover h2 {{ font-size: 1.8em; }}
+.deck-narrow .reveal .deck-cover .slide-plan {{ font-size: 1.2em; }}
+.deck-narrow .reveal .deck-cover ul {{ font-size: 1.1em; list-style: none; margin: 0; }}
 /* The interactive figures: the site's own stylesheet, reading the theme's colours under the
    names it reads on the site (Material's, which a deck does not load). */
 .reveal {{
   --md-default-bg-color: var(--r-background-color);
   --md-default-fg-color: var(--r-main-color);
-  --md-default-fg-color--light: color-mix(in srgb, var(--r-main-color) 54%, transparent);
+  /* 66%, not Material's 54%: on the light theme's #222 ink, 54% gave 3.6:1 */
+  --md-default-fg-color--light: color-mix(in srgb, var(--r-main-color) 66%, transparent);
   --md-default-fg-color--lighter: color-mix(in srgb, var(--r-main-color) 32%, transparent);
   --md-default-fg-color--lightest: color-mix(in srgb, var(--r-main-color) 7%, transparent);
   --md-accent-fg-color: var(--r-link-color);
