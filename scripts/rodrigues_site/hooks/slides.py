@@ -613,7 +613,10 @@ TEMPLATE = """<!DOCTYPE html>
 }}
 .deck-narrow .reveal .deck-cover h2 {{ font-size: 1.8em; }}
 .deck-narrow .reveal .deck-cover .slide-plan {{ font-size: 1.2em; }}
-.deck-narrow .reveal .deck-cover ul {{ font-size: 1.1em; list-style: none; margin: 0; }}
+.deck-narrow .reveal .deck-cover ul {{
+  font-size: 1.1em; margin: 0; padding: 0; display: block; text-align: center;
+}}
+.deck-narrow .reveal .deck-cover li {{ list-style: none; }}
 /* The interactive figures: the site's own stylesheet, reading the theme's colours under the
    names it reads on the site (Material's, which a deck does not load). */
 .reveal {{
