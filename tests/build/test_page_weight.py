@@ -53,9 +53,18 @@ def tool() -> ModuleType:
     return importlib.import_module("rodrigues_site.page_weight")
 
 
-@pytest.fixture
-def site(tmp_path: Path) -> Path:
-    (tmp_path / "data").mkdir()
+NOT_FOUND = (
+    "<!doctype html><html><head><title>404</title><link rel='icon' href='data:,'>"
+    "</head><body><h1>Not found</h1></body></html>"
+)
+#: Each page's files, of the two pages the tool is asked about.
+LOADED = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("weighed")
+    (root / "data").mkdir()
     files = {
         "index.html": PAGE,
         "style.css": "p { color: #333; }\n" * 200,
@@ -66,39 +75,64 @@ def site(tmp_path: Path) -> Path:
         "data/index.json": '{"docs": [' + ",".join(['"entry"'] * 500) + "]}",
         "linked-only.bin": "x" * 100_000,
         "other.html": PAGE.replace("figure.svg", "data:image/gif;base64,R0lGODlhAQABAAAAACw="),
+        "404.html": NOT_FOUND,
     }
     for name, text in files.items():
-        (tmp_path / name).write_text(text, encoding="utf-8")
-    return tmp_path
+        (root / name).write_text(text, encoding="utf-8")
+    return root
 
 
-def test_counts_exactly_what_the_page_loads(site: Path) -> None:
-    loaded = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
-    done = run_tool(str(site), "--page", "index.html", "--detail", "index.html")
-    assert done.returncode == 0, done.stderr
-    out = done.stdout
+# Two runs of the tool, each one Chromium session, serve every test (each run loads every
+# page again: five runs took about twice as long and checked nothing more).
+@pytest.fixture(scope="module")
+def heavy_run(site: Path) -> subprocess.CompletedProcess[str]:
+    """Two pages asked for (other.html excepted from a limit both pass), with index.html's
+    responses listed, twice each, beside the 404 page as the baseline."""
+    return run_tool(
+        str(site), "--page", "index.html", "--page", "other.html", "--detail", "index.html",
+        "--repeat", "2", "--max-mb", "0.001", "--except", "other.html",
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def light_run(site: Path) -> subprocess.CompletedProcess[str]:
+    """The 404 page asked for, and index.html, under a limit both pass."""
+    return run_tool(str(site), "--page", "404.html", "--page", "index.html", "--max-mb", "1")
+
+
+def timing_rows(stdout: str) -> tuple[str, dict[str, list[str]]]:
+    """The timing table's heading, and its rows by page (the table follows the size table)."""
+    heading, rows = stdout.split("\n\n")[2:4]
+    return heading, {line.split()[0]: line.split() for line in rows.splitlines()[2:]}
+
+
+def test_counts_exactly_what_the_page_loads(
+    site: Path, heavy_run: subprocess.CompletedProcess[str]
+) -> None:
+    out = heavy_run.stdout
     rows = {
         line.split()[0]: line.split()
         for line in out.split("index.html: ")[-1].splitlines()[1:]
         if line.strip()
     }
-    assert set(rows) - {"total"} == set(loaded), out
-    for name in loaded:
+    assert set(rows) - {"total"} == set(LOADED), out
+    for name in LOADED:
         data = (site / name).read_bytes()
         assert int(rows[name][2]) == len(data), name
         assert int(rows[name][3]) == len(gzip.compress(data, compresslevel=6, mtime=0)), name
-    total = sum((site / name).stat().st_size for name in loaded)
+    total = sum((site / name).stat().st_size for name in LOADED)
     assert int(rows["total"][1]) == total
-    assert f"{total / 1e6:.3f}" in out.split("\n\n")[1]
+    sizes = {line.split()[0]: line.split() for line in out.split("\n\n")[1].splitlines()[2:]}
+    assert sizes["index.html"][-2] == f"{total / 1e6:.3f}", out
 
 
-def test_max_mb_fails_on_a_heavy_page_unless_excepted(site: Path) -> None:
-    done = run_tool(str(site), "--max-mb", "0.001", "--except", "other.html")
-    assert done.returncode == 1, done.stderr
-    assert "index.html" in done.stderr
-    assert "other.html" not in done.stderr
-    done = run_tool(str(site), "--max-mb", "1")
-    assert done.returncode == 0, done.stderr
+def test_max_mb_fails_on_a_heavy_page_unless_excepted(
+    heavy_run: subprocess.CompletedProcess[str], light_run: subprocess.CompletedProcess[str]
+) -> None:
+    assert heavy_run.returncode == 1, heavy_run.stderr
+    assert "index.html" in heavy_run.stderr
+    assert "other.html" not in heavy_run.stderr
+    assert light_run.returncode == 0, light_run.stderr
 
 
 def test_refuses_a_folder_that_is_not_a_site(
@@ -128,25 +162,20 @@ def elements_of(text: str) -> int:
     return parser.count
 
 
-def test_timings_and_elements_against_the_404_page(site: Path) -> None:
+def test_timings_and_elements_against_the_404_page(
+    site: Path,
+    heavy_run: subprocess.CompletedProcess[str],
+    light_run: subprocess.CompletedProcess[str],
+) -> None:
     """One run loads the pages and the 404 page; every ratio is the page's value over the
     404 page's, and the element count is the page's own (its scripts add none)."""
-    (site / "404.html").write_text(
-        "<!doctype html><html><head><title>404</title><link rel='icon' href='data:,'>"
-        "</head><body><h1>Not found</h1></body></html>",
-        encoding="utf-8",
-    )
-    done = run_tool(str(site), "--page", "index.html", "--repeat", "2")
-    assert done.returncode == 0, done.stderr
-    timing = done.stdout.split("\n\n")[-2:]
-    assert "the median of 2 per page" in timing[0]
-    assert "against 404.html, measured in the same run" in timing[0]
-    rows = {line.split()[0]: line.split() for line in timing[1].splitlines()[2:]}
-    assert set(rows) == {"index.html"}, "the baseline is measured but listed only if asked"
+    heading, rows = timing_rows(heavy_run.stdout)
+    assert "the median of 2 per page" in heading
+    assert "against 404.html, measured in the same run" in heading
+    assert set(rows) == {"index.html", "other.html"}, "the baseline is listed only if asked"
     _, megabytes, elements, interactive, load, paint, *ratios = rows["index.html"]
     x_mb, x_elements, x_interactive, x_load, x_paint = ratios
-    loaded = ["index.html", "style.css", "figure.svg", "app.js", "data/index.json"]
-    assert megabytes == f"{sum((site / name).stat().st_size for name in loaded) / 1e6:.3f}"
+    assert megabytes == f"{sum((site / name).stat().st_size for name in LOADED) / 1e6:.3f}"
     assert int(elements) == elements_of((site / "index.html").read_text("utf-8"))
     assert 0 < float(interactive) <= float(load)
     assert float(paint) > 0
@@ -155,8 +184,7 @@ def test_timings_and_elements_against_the_404_page(site: Path) -> None:
     for ratio in (x_mb, x_interactive, x_load, x_paint):
         assert float(ratio) > 0
     # The 404 page asked for, it is its own baseline: every ratio 1.
-    done = run_tool(str(site), "--page", "404.html")
-    assert done.returncode == 0, done.stderr
-    row = done.stdout.split("\n\n")[-1].splitlines()[2].split()
-    assert row[0] == "404.html"
-    assert row[6:] == ["1.00"] * 5
+    assert light_run.returncode == 0, light_run.stderr
+    heading, rows = timing_rows(light_run.stdout)
+    assert "one load of 1 per page" in heading
+    assert rows["404.html"][6:] == ["1.00"] * 5
