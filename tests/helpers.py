@@ -224,7 +224,7 @@ def build_site(
     nav_yaml = "".join(f"  - {name}\n" for name in (nav or list(pages)))
     (project / "mkdocs.yml").write_text(f"{config}nav:\n{nav_yaml}", encoding="utf-8")
     site = project / "site"
-    proc = mkdocs_build(project, site, *args, env=env, timeout=120)
+    proc = mkdocs_build(project, site, *args, env=env, timeout=PATIENCE)
     return Build(proc.returncode, proc.stdout + proc.stderr, site)
 
 

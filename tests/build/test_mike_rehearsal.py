@@ -38,7 +38,7 @@ from urllib.parse import urlsplit
 
 import pytest
 
-from helpers import BIN, chromium_executable
+from helpers import BIN, PATIENCE, chromium_executable
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 pytestmark = [pytest.mark.slow, pytest.mark.browser]
@@ -49,6 +49,8 @@ ROOT = Path(__file__).resolve().parents[2]
 OLD, NEW = "0.1.0", "0.2.0"
 #: The equation a citation points at, and the page that holds it (see docs/cite.md).
 EQUATION_PAGE, EQUATION_ID = "rodrigues-formula.html", "eq-rodrigues"
+#: Every wait in the browser is on a condition; this only turns a hang into a failure.
+WAIT_MS = PATIENCE * 1000
 
 
 def marker(version: str) -> str:
@@ -246,6 +248,8 @@ class Chromium:
 
     def _run(self, check: Callable[[Any], None]) -> None:
         context = self.browser.new_context(viewport={"width": 1280, "height": 800})
+        context.set_default_timeout(WAIT_MS)
+        context.set_default_navigation_timeout(WAIT_MS)
         tab = context.new_page()
         problems: list[str] = []
 
@@ -290,7 +294,7 @@ def chromium() -> Iterator[Chromium]:
 def selector_state(tab: Any) -> dict[str, Any]:
     """What Material's version selector shows: the current version and the listed ones
     (each as its title, without the alias that follows it)."""
-    tab.wait_for_selector(".md-version__current", state="attached", timeout=10_000)
+    tab.wait_for_selector(".md-version__current", state="attached", timeout=WAIT_MS)
     title = "el => el.firstChild.textContent.trim()"
     links = tab.locator(".md-version__list .md-version__link")
     return {
@@ -304,7 +308,7 @@ def choose_version(tab: Any, version: str) -> None:
     """Open the selector (it opens while the pointer is over it) and click a version."""
     tab.locator(".md-version").first.hover()
     link = tab.locator(".md-version__list .md-version__link", has_text=version).first
-    link.wait_for(state="visible", timeout=5_000)
+    link.wait_for(state="visible", timeout=WAIT_MS)
     link.click()
 
 
@@ -321,7 +325,7 @@ def test_version_selector_lists_both_and_switches(
     def check(tab: Any) -> None:
         # The root redirects to latest, which is the newest release.
         tab.goto(base, wait_until="load")
-        tab.wait_for_url(f"{base}latest/**", timeout=10_000)
+        tab.wait_for_url(f"{base}latest/**", timeout=WAIT_MS)
         assert marker(NEW) in tab.inner_text("article")
         state = selector_state(tab)
         assert state["current"] == NEW
@@ -330,7 +334,7 @@ def test_version_selector_lists_both_and_switches(
         assert tab.locator(".md-version__current .md-version__alias").inner_text() == "latest"
         # Choosing the older version shows the older text, under the older address.
         choose_version(tab, OLD)
-        tab.wait_for_url(f"{base}{OLD}/**", timeout=10_000)
+        tab.wait_for_url(f"{base}{OLD}/**", timeout=WAIT_MS)
         tab.wait_for_load_state("load")
         article = tab.inner_text("article")
         assert marker(OLD) in article
@@ -338,7 +342,7 @@ def test_version_selector_lists_both_and_switches(
         assert selector_state(tab)["current"] == OLD
         # And back to the newest, by its number.
         choose_version(tab, NEW)
-        tab.wait_for_url(f"{base}{NEW}/**", timeout=10_000)
+        tab.wait_for_url(f"{base}{NEW}/**", timeout=WAIT_MS)
         tab.wait_for_load_state("load")
         assert marker(NEW) in tab.inner_text("article")
         assert selector_state(tab)["current"] == NEW
@@ -365,7 +369,7 @@ def test_equation_link_into_older_version_resolves(
                 return window.scrollY > 0 && box.top >= 0 && box.top < window.innerHeight;
             }""",
             arg=EQUATION_ID,
-            timeout=5_000,
+            timeout=WAIT_MS,
         )
         # A numbered equation (n.k) of this chapter n, in the version that was cited.
         number = equation.get_attribute("data-number") or ""

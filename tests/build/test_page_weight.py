@@ -17,7 +17,7 @@ from types import ModuleType
 
 import pytest
 
-from helpers import CHROMIUM
+from helpers import CHROMIUM, PATIENCE
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -43,7 +43,7 @@ def run_tool(*args: str) -> subprocess.CompletedProcess[str]:
         [sys.executable, "-m", "rodrigues_site.page_weight", *args],
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=PATIENCE,
         check=False,
     )
 
