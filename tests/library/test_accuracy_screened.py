@@ -15,6 +15,7 @@ bound.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -137,6 +138,16 @@ def test_exp_worst_error_against_mpmath_alone(regime: str) -> None:
     assert worst > 0.25, (regime, worst)  # the draw does reach errors of the bound's order
 
 
+@functools.cache
+def log_references(regime: str) -> tuple[np.ndarray, np.ndarray]:
+    """Correctly rounded rotations of a regime's first SMALL // 2 samples and their 60-digit
+    logarithms, computed once for both code paths of log (they do not depend on it)."""
+    rr = exp_reference(samples(regime)[: SMALL // 2])
+    exact = log_reference(rr, as_mpmath=True)
+    rr.flags.writeable = exact.flags.writeable = False  # shared: no test may change them
+    return rr, exact
+
+
 @pytest.mark.parametrize("path", ["native", "float64"])
 @pytest.mark.parametrize("regime", ["moderate", "near-pi", "pi"])
 def test_log_worst_error_against_mpmath_alone(
@@ -150,9 +161,8 @@ def test_log_worst_error_against_mpmath_alone(
         monkeypatch.setattr(inverse, "_WIDE", np.float64)
         monkeypatch.setattr(inverse, "_WIDE_IS_WIDER", False)
         bound = guarantees.LOG_EPS_FLOAT64
-    rr = exp_reference(samples(regime)[: SMALL // 2])  # correctly rounded rotations
+    rr, exact = log_references(regime)
     got = log(rr)
-    exact = log_reference(rr, as_mpmath=True)
     norm = np.sqrt((exact * exact).sum(axis=-1).astype(float))
     error = np.abs(exact - got.astype(object)).astype(float).max(axis=-1) / norm / EPS
     assert error.max() <= bound, (regime, path, error.max())
