@@ -228,13 +228,39 @@ def build_site(
     return Build(proc.returncode, proc.stdout + proc.stderr, site)
 
 
+class BackgroundRun:
+    """A command started in a process of its own, so that it runs beside other tests;
+    ``result`` waits for it (output captured, as ``subprocess.run`` gives it)."""
+
+    def __init__(self, args: list[str], cwd: Path) -> None:
+        self.args = args
+        self.proc = subprocess.Popen(
+            args, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            encoding="utf-8",
+        )  # fmt: skip
+
+    def result(self) -> subprocess.CompletedProcess[str]:
+        out, err = self.proc.communicate(timeout=PATIENCE)
+        return subprocess.CompletedProcess(self.args, self.proc.returncode, out, err)
+
+    def stop(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.communicate()
+
+
+def mkdocs_build_command(site: Path, *args: str) -> list[str]:
+    """``mkdocs build --strict`` into ``site`` by this environment's Python."""
+    return [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(site), *args]
+
+
 def mkdocs_build(
     project: Path, site: Path, *args: str, env: Mapping[str, str] | None, timeout: float
 ) -> subprocess.CompletedProcess[str]:
     """``mkdocs build --strict`` of the project in ``project`` into ``site``, in a subprocess
     of this environment with ``env`` added to the environment, its output captured."""
     return subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(site), *args],
+        mkdocs_build_command(site, *args),
         cwd=project,
         capture_output=True,
         text=True,

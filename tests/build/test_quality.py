@@ -38,10 +38,25 @@ def run(args: list[str], env: dict[str, str] | None = None) -> None:
         encoding="utf-8",
         check=False,
     )
+    passes(proc)
+
+
+def passes(proc: subprocess.CompletedProcess[str]) -> None:
+    """Fail with a tool's output when it reported anything."""
     if proc.returncode != 0:
-        command = " ".join([Path(args[0]).name, *args[1:]])
+        command = " ".join([Path(proc.args[0]).name, *proc.args[1:]])
         output = (proc.stdout + proc.stderr).strip()
         pytest.fail(f"`{command}` failed (exit {proc.returncode}):\n{output}", pytrace=False)
+
+
+#: The two slowest commands, started when collection ends so that they run beside the tests
+#: before theirs (tests/build/conftest.py); each test checks its own command's result.
+BACKGROUND = {
+    "test_mypy_strict": lambda: [tool("mypy"), "--no-incremental"],
+    "test_the_plain_test_command_collects_every_folder_of_tests": lambda: [
+        sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
+    ],
+}  # fmt: skip
 
 
 def paths(names: list[str]) -> list[str]:
@@ -59,9 +74,9 @@ def test_ruff_format() -> None:
     run([tool("ruff"), "format", "--check", "--no-cache", "."])
 
 
-def test_mypy_strict() -> None:
+def test_mypy_strict(background_run: subprocess.CompletedProcess[str]) -> None:
     # One run over src/ and scripts/ (pyproject.toml's files), strict, from one import root.
-    run([tool("mypy"), "--no-incremental"])
+    passes(background_run)
 
 
 #: The pairs of places sharing six or more lines that issue 24 counted (its target: 12).
@@ -198,19 +213,14 @@ def test_docstring_crossrefs_in_the_short_form(path: Path) -> None:
         )
 
 
-def test_the_plain_test_command_collects_every_folder_of_tests() -> None:
+def test_the_plain_test_command_collects_every_folder_of_tests(
+    background_run: subprocess.CompletedProcess[str],
+) -> None:
     """`pytest` with no arguments (what `make test` runs) collects each folder of tests/.
 
     pytest's default `norecursedirs` holds "build", which left tests/build out of every run
     that collected `tests` as a whole; the list in pyproject.toml leaves it out."""
-    proc = subprocess.run(
-        [sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
+    proc = background_run
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
     folders = {
         line.split("/")[1] for line in proc.stdout.splitlines() if line.startswith("tests/")
