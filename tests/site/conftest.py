@@ -28,6 +28,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.parse
@@ -45,9 +46,10 @@ from helpers import (
     PATIENCE,
     chromium_executable,
     deck_pages,
-    mkdocs_build,
+    mkdocs_build_command,
     nav_files,
 )
+from rodrigues_site import print_pdf
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -152,13 +154,28 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Everything under tests/site is a site test: `-m browser` runs them alone."""
     here = Path(__file__).parent
-    if any("second_build" in getattr(item, "fixturenames", ()) for item in items):
-        WANTS_SECOND_BUILD.append(True)
-    if any("printed" in getattr(item, "fixturenames", ()) for item in items):
-        WANTS_PRINT.append(True)
     for item in items:
         if here in Path(str(item.path)).parents:
             item.add_marker(pytest.mark.browser)
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """What the selected tests need from the build; the build itself started at once, so that
+    it runs beside the tests collected before the site's (tests/build, tests/library)."""
+
+    def wanted(name: str) -> bool:
+        return any(name in getattr(item, "fixturenames", ()) for item in session.items)
+
+    WANTS_SECOND_BUILD.extend([True] if wanted("second_build") else [])
+    WANTS_PRINT.extend([True] if wanted("printed") else [])
+    WANTS_DECKS.extend([True] if wanted("deck_pdfs") else [])
+    if session.config.option.collectonly or os.environ.get("RODRIGUES_SITE_DIR"):
+        return
+    if wanted("built_site"):
+        work = Path(tempfile.mkdtemp(prefix="rodrigues-site-"))
+        session.config.add_cleanup(functools.partial(shutil.rmtree, work, ignore_errors=True))
+        session.config.add_cleanup(FIRST.stop)  # a session ended early leaves no build running
+        FIRST.start(work / "site")
 
 
 # ---------------------------------------------------------------------------------------
@@ -172,22 +189,6 @@ class BuiltSite:
     seconds: float
 
 
-def build_site(destination: Path, *, env_extra: dict[str, str] | None = None) -> BuiltSite:
-    """``mkdocs build --strict`` of the real project into ``destination``; fail on any warning."""
-    start = time.perf_counter()
-    proc = mkdocs_build(ROOT, destination, env=env_extra, timeout=900)
-    seconds = time.perf_counter() - start
-    log = proc.stdout + proc.stderr
-    if proc.returncode != 0:
-        problems = [ln for ln in log.splitlines() if "WARNING" in ln or "ERROR" in ln]
-        pytest.fail(
-            f"`mkdocs build --strict` failed (exit {proc.returncode}); its warnings and errors:\n"
-            + "\n".join(problems or log.splitlines()[-40:]),
-            pytrace=False,
-        )
-    return BuiltSite(destination, log, seconds)
-
-
 @pytest.fixture(scope="session")
 def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
     given = os.environ.get("RODRIGUES_SITE_DIR")
@@ -196,31 +197,40 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
         if not (path / "sitemap.xml").is_file():
             pytest.fail(f"RODRIGUES_SITE_DIR={given} holds no built site (no sitemap.xml)")
         return BuiltSite(path, "", 0.0)
-    first = build_site(tmp_path_factory.mktemp("build") / "site")
+    if FIRST.proc is None:  # not started at collection (a test asking for it indirectly)
+        FIRST.start(tmp_path_factory.mktemp("build") / "site")
+    first = FIRST.wait()
     if WANTS_SECOND_BUILD:
         SECOND.start(first.path.parent / "second-site")
     if WANTS_PRINT:
-        PRINT.start(first.path, tmp_path_factory.mktemp("print"))
+        PRINT.start(first.path, tmp_path_factory.mktemp("print"), decks=bool(WANTS_DECKS))
     return first
 
 
-class SecondBuild:
-    """A second clean build of the same sources, started in the background as soon as the
-    first one is done (it overlaps with the browser tests), for the reproducibility test."""
+class BackgroundBuild:
+    """A clean ``mkdocs build --strict`` of the real project in a process of its own: the
+    first at the end of collection (it overlaps with tests/build and tests/library), the
+    second, for the reproducibility test, as soon as the first is done (it overlaps with the
+    browser tests). Waiting for it fails the test on any warning."""
 
-    def __init__(self) -> None:
+    def __init__(self, name: str, *, other_hash_seed: bool = False) -> None:
+        self.name = name
+        self.other_hash_seed = other_hash_seed
         self.proc: subprocess.Popen[str] | None = None
         self.path: Path | None = None
         self.started = 0.0
+        self.done: BuiltSite | None = None
 
     def start(self, destination: Path) -> None:
         env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}
-        # Another hash seed, so that output depending on the order of a set shows up.
-        env["PYTHONHASHSEED"] = "4242" if os.environ.get("PYTHONHASHSEED") != "4242" else "77"
+        if self.other_hash_seed:
+            # Another hash seed, so that output depending on the order of a set shows up.
+            seed = os.environ.get("PYTHONHASHSEED")
+            env["PYTHONHASHSEED"] = "4242" if seed != "4242" else "77"
         self.path = destination
         self.started = time.perf_counter()
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(destination)],
+            mkdocs_build_command(destination),
             cwd=ROOT,
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
@@ -229,43 +239,55 @@ class SecondBuild:
             env=env,
         )
 
+    def stop(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.communicate()
+
     def wait(self) -> BuiltSite:
         assert self.proc is not None
         assert self.path is not None
-        log, _ = self.proc.communicate(timeout=1800)
-        seconds = time.perf_counter() - self.started
+        if self.done is None:
+            log, _ = self.proc.communicate(timeout=1800)
+            self.done = BuiltSite(self.path, log, time.perf_counter() - self.started)
         if self.proc.returncode != 0:
-            problems = [ln for ln in log.splitlines() if "WARNING" in ln or "ERROR" in ln]
+            lines = self.done.log.splitlines()
+            problems = [ln for ln in lines if "WARNING" in ln or "ERROR" in ln]
             pytest.fail(
-                "the second `mkdocs build --strict` failed:\n" + "\n".join(problems[-40:]),
+                f"{self.name} `mkdocs build --strict` failed (exit {self.proc.returncode}); "
+                "its warnings and errors:\n" + "\n".join((problems or lines)[-40:]),
                 pytrace=False,
             )
-        return BuiltSite(self.path, log, seconds)
+        return self.done
 
 
-SECOND = SecondBuild()
+FIRST = BackgroundBuild("the")
+SECOND = BackgroundBuild("the second", other_hash_seed=True)
 WANTS_SECOND_BUILD: list[bool] = []
 
 
 class BackgroundPrint:
-    """`make pdf`'s printing (the book, the handouts, the sheets; not the decks) of a copy of
-    the built site, started in the background as soon as the site is built, so that its
-    minutes of Chromium overlap with the browser tests; on a copy, because printing writes
-    the book's page into the site it prints while it runs."""
+    """`make pdf`'s printing (the book, the handouts, the sheets, and the decks when their
+    tests run too) of a copy of the built site, started in the background as soon as the site
+    is built, so that its minutes of Chromium overlap with the browser tests; on a copy,
+    because printing writes the book's page into the site it prints while it runs."""
 
     def __init__(self) -> None:
         self.proc: subprocess.Popen[str] | None = None
         self.out: Path | None = None
+        self.decks = False
+        self.log: str | None = None
 
-    def start(self, site: Path, work: Path) -> None:
+    def start(self, site: Path, work: Path, *, decks: bool) -> None:
         copy = work / "site"
         shutil.copytree(site, copy)
         self.out = work / "pdf"
         self.out.mkdir()
+        self.decks = decks
         command = [sys.executable, "-m", "rodrigues_site.print_pdf", str(copy)]
         command += ["-o", str(self.out / "rodrigues.pdf"), "--handouts", str(self.out)]
         self.proc = subprocess.Popen(
-            [*command, "--no-decks"],
+            [*command] if decks else [*command, "--no-decks"],
             cwd=ROOT,
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
@@ -276,22 +298,58 @@ class BackgroundPrint:
     def wait(self) -> list[Path]:
         """The PDFs written, the book first; fails the test with the printer's output."""
         assert self.proc is not None
-        log, _ = self.proc.communicate(timeout=3600)
+        if self.log is None:
+            self.log, _ = self.proc.communicate(timeout=3600)
         if self.proc.returncode != 0:
-            pytest.fail(f"rodrigues_site.print_pdf failed:\n{log[-4000:]}", pytrace=False)
-        return [Path(line.split()[1]) for line in log.splitlines() if line.startswith("wrote ")]
+            pytest.fail(f"rodrigues_site.print_pdf failed:\n{self.log[-4000:]}", pytrace=False)
+        lines = self.log.splitlines()
+        return [Path(line.split()[1]) for line in lines if line.startswith("wrote ")]
+
+    @staticmethod
+    def is_deck(path: Path) -> bool:
+        return path.parent.name == print_pdf.DECKS
 
 
 PRINT = BackgroundPrint()
 WANTS_PRINT: list[bool] = []
+WANTS_DECKS: list[bool] = []
 
 
 @pytest.fixture(scope="session")
 def printed_paths(site_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> list[Path]:
     """The PDFs `make pdf` prints but the decks', the book first (see `BackgroundPrint`)."""
     if PRINT.proc is None:  # not started at the build (a prebuilt site, or chosen alone)
-        PRINT.start(site_dir, tmp_path_factory.mktemp("print"))
-    return PRINT.wait()
+        PRINT.start(site_dir, tmp_path_factory.mktemp("print"), decks=False)
+    return [path for path in PRINT.wait() if not PRINT.is_deck(path)]
+
+
+@pytest.fixture(scope="session")
+def deck_pdfs(
+    site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFactory
+) -> dict[str, Path]:
+    """Each deck's PDF: the one the site publishes if it was built with them (``make pdf``),
+    else the background print's, else (the decks' tests chosen without the book's) printed
+    here, one deck after the other in the session's Chromium."""
+    found = found_in(site_dir)
+    if all(path.is_file() for path in found.values()):
+        return found
+    if PRINT.proc is not None and PRINT.decks:
+        assert PRINT.out is not None
+        PRINT.wait()
+        return found_in(PRINT.out)
+    out = tmp_path_factory.mktemp("decks")
+    printer = print_pdf.Printer(site_dir, browser)
+    try:
+        for document in print_pdf.decks(site_dir):
+            printer.print_deck(document.page, out / document.pdf)
+    finally:
+        printer.close()
+    return found_in(out)
+
+
+def found_in(folder: Path) -> dict[str, Path]:
+    """Each deck's PDF under ``folder``, laid out as in the site."""
+    return {deck: folder / deck.replace(".html", ".pdf") for deck in deck_pages()}
 
 
 @pytest.fixture(scope="session")

@@ -5,9 +5,10 @@ in Chromium): its pages are 16:9, there is one page per slide of the deck, and t
 the PDF carries every equation number the deck's slides show, in slide order, and on an
 interactive figure's page the caption its page prints for it instead of its controls.
 
-Slow: every deck is printed, each in a Chromium tab of its own. A site built by ``make pdf``
-already holds the PDFs beside the decks; with ``RODRIGUES_SITE_DIR`` pointing at it, those are
-read instead of printed anew.
+Slow: every deck is printed, each in a Chromium tab of its own, by the background print of
+the book when its tests run too (``deck_pdfs`` in tests/site/conftest.py). A site built by
+``make pdf`` already holds the PDFs beside the decks; with ``RODRIGUES_SITE_DIR`` pointing at
+it, those are read instead of printed anew.
 """
 
 from __future__ import annotations
@@ -24,26 +25,6 @@ from helpers import PATIENCE, deck_pages
 pytestmark = pytest.mark.slow
 
 DECKS = deck_pages()
-
-
-@pytest.fixture(scope="module")
-def deck_pdfs(
-    site_dir: Path, browser: Any, tmp_path_factory: pytest.TempPathFactory
-) -> dict[str, Path]:
-    """Each deck's PDF: the one the site publishes if it was built with them, else printed."""
-    from rodrigues_site import print_pdf
-
-    found = {deck: site_dir / deck.replace(".html", ".pdf") for deck in DECKS}
-    if all(path.is_file() for path in found.values()):
-        return found
-    out = tmp_path_factory.mktemp("decks")
-    printer = print_pdf.Printer(site_dir, browser)
-    try:
-        for document in print_pdf.decks(site_dir):
-            printer.print_deck(document.page, out / document.pdf)
-    finally:
-        printer.close()
-    return {deck: out / deck.replace(".html", ".pdf") for deck in DECKS}
 
 
 def pdf_text(path: Path) -> list[str]:
