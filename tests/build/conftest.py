@@ -7,7 +7,8 @@ duplicated code is one).
 
 A test module's ``BACKGROUND`` maps a test's name to the command it checks (a function giving
 its arguments): each selected one is started when collection ends, so that it runs beside the
-tests before it, and the test's ``background_run`` fixture waits for its result.
+tests before it, and the test's ``background_run`` fixture waits for its result. A test
+module's ``start_early(config)`` is called then too, once, when any of its tests is selected.
 """
 
 from __future__ import annotations
@@ -44,6 +45,10 @@ def pytest_terminal_summary(
 def pytest_collection_finish(session: pytest.Session) -> None:
     if session.config.option.collectonly:
         return
+    modules = {id(m): m for m in (getattr(item, "module", None) for item in session.items)}
+    for module in modules.values():
+        if module is not None and hasattr(module, "start_early"):
+            module.start_early(session.config)
     for item in session.items:
         commands = getattr(getattr(item, "module", None), "BACKGROUND", {})
         if item.name in commands:

@@ -28,10 +28,11 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, NamedTuple
 from urllib.parse import urlsplit
@@ -148,12 +149,11 @@ class Handler(http.server.SimpleHTTPRequestHandler):
 class Deployed(NamedTuple):
     served: Path  # the gh-pages tree, checked out
     old_tree: tuple[str, str]  # git tree of OLD/ after its own deploy, and after NEW's
+    seconds: tuple[float, float]  # each deploy's
 
 
-@pytest.fixture(scope="module")
-def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
-    """Two releases deployed with mike; the gh-pages tree checked out on its own."""
-    base = tmp_path_factory.mktemp("rehearsal")
+def deploy_two_releases(base: Path) -> Deployed:
+    """Two releases deployed with mike under ``base``; the gh-pages tree checked out on its own."""
     repo = base / "repo"
     repo.mkdir()
     copy_project(repo)
@@ -165,10 +165,34 @@ def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
     set_release(repo, NEW)
     second = mike(repo, "deploy", "--update-aliases", NEW, "latest")
     old_after = run(["git", "rev-parse", f"gh-pages:{OLD}"], repo).strip()
-    log.info("mike deploy: %s in %.1f s, %s in %.1f s", OLD, first, NEW, second)
     served = base / "gh-pages"
     run(["git", "worktree", "add", "--quiet", "--detach", str(served), "gh-pages"], repo)
-    return Deployed(served, (old_before, old_after))
+    return Deployed(served, (old_before, old_after), (first, second))
+
+
+#: The deploys started when collection ends (see `start_early`), if they were.
+DEPLOYING: list[Future[Deployed]] = []
+
+
+def start_early(config: pytest.Config) -> None:
+    """Called by tests/build/conftest.py when collection ends: the deploys, two builds of the
+    site, start on a thread of their own and run beside the tests before these."""
+    base = Path(tempfile.mkdtemp(prefix="rodrigues-rehearsal-"))
+    worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="deploys")
+    DEPLOYING.append(worker.submit(deploy_two_releases, base))
+    worker.shutdown(wait=False)
+    config.add_cleanup(functools.partial(shutil.rmtree, base, ignore_errors=True))
+
+
+@pytest.fixture(scope="module")
+def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
+    """Two releases deployed with mike: the deploys started early, else now."""
+    if DEPLOYING:
+        done = DEPLOYING.pop().result(timeout=PATIENCE)
+    else:
+        done = deploy_two_releases(tmp_path_factory.mktemp("rehearsal"))
+    log.info("mike deploy: %s in %.1f s, %s in %.1f s", OLD, done.seconds[0], NEW, done.seconds[1])
+    return done
 
 
 @pytest.fixture(scope="module")
