@@ -28,17 +28,18 @@ import os
 import re
 import shutil
 import subprocess
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, NamedTuple
 from urllib.parse import urlsplit
 
 import pytest
 
-from helpers import BIN, chromium_executable
+from helpers import BIN, PATIENCE, chromium_executable
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 pytestmark = [pytest.mark.slow, pytest.mark.browser]
@@ -49,6 +50,8 @@ ROOT = Path(__file__).resolve().parents[2]
 OLD, NEW = "0.1.0", "0.2.0"
 #: The equation a citation points at, and the page that holds it (see docs/cite.md).
 EQUATION_PAGE, EQUATION_ID = "rodrigues-formula.html", "eq-rodrigues"
+#: Every wait in the browser is on a condition; this only turns a hang into a failure.
+WAIT_MS = PATIENCE * 1000
 
 
 def marker(version: str) -> str:
@@ -146,12 +149,11 @@ class Handler(http.server.SimpleHTTPRequestHandler):
 class Deployed(NamedTuple):
     served: Path  # the gh-pages tree, checked out
     old_tree: tuple[str, str]  # git tree of OLD/ after its own deploy, and after NEW's
+    seconds: tuple[float, float]  # each deploy's
 
 
-@pytest.fixture(scope="module")
-def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
-    """Two releases deployed with mike; the gh-pages tree checked out on its own."""
-    base = tmp_path_factory.mktemp("rehearsal")
+def deploy_two_releases(base: Path) -> Deployed:
+    """Two releases deployed with mike under ``base``; the gh-pages tree checked out on its own."""
     repo = base / "repo"
     repo.mkdir()
     copy_project(repo)
@@ -163,10 +165,34 @@ def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
     set_release(repo, NEW)
     second = mike(repo, "deploy", "--update-aliases", NEW, "latest")
     old_after = run(["git", "rev-parse", f"gh-pages:{OLD}"], repo).strip()
-    log.info("mike deploy: %s in %.1f s, %s in %.1f s", OLD, first, NEW, second)
     served = base / "gh-pages"
     run(["git", "worktree", "add", "--quiet", "--detach", str(served), "gh-pages"], repo)
-    return Deployed(served, (old_before, old_after))
+    return Deployed(served, (old_before, old_after), (first, second))
+
+
+#: The deploys started when collection ends (see `start_early`), if they were.
+DEPLOYING: list[Future[Deployed]] = []
+
+
+def start_early(config: pytest.Config) -> None:
+    """Called by tests/build/conftest.py when collection ends: the deploys, two builds of the
+    site, start on a thread of their own and run beside the tests before these."""
+    base = Path(tempfile.mkdtemp(prefix="rodrigues-rehearsal-"))
+    worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="deploys")
+    DEPLOYING.append(worker.submit(deploy_two_releases, base))
+    worker.shutdown(wait=False)
+    config.add_cleanup(functools.partial(shutil.rmtree, base, ignore_errors=True))
+
+
+@pytest.fixture(scope="module")
+def deployed(tmp_path_factory: pytest.TempPathFactory) -> Deployed:
+    """Two releases deployed with mike: the deploys started early, else now."""
+    if DEPLOYING:
+        done = DEPLOYING.pop().result(timeout=PATIENCE)
+    else:
+        done = deploy_two_releases(tmp_path_factory.mktemp("rehearsal"))
+    log.info("mike deploy: %s in %.1f s, %s in %.1f s", OLD, done.seconds[0], NEW, done.seconds[1])
+    return done
 
 
 @pytest.fixture(scope="module")
@@ -246,6 +272,8 @@ class Chromium:
 
     def _run(self, check: Callable[[Any], None]) -> None:
         context = self.browser.new_context(viewport={"width": 1280, "height": 800})
+        context.set_default_timeout(WAIT_MS)
+        context.set_default_navigation_timeout(WAIT_MS)
         tab = context.new_page()
         problems: list[str] = []
 
@@ -290,7 +318,7 @@ def chromium() -> Iterator[Chromium]:
 def selector_state(tab: Any) -> dict[str, Any]:
     """What Material's version selector shows: the current version and the listed ones
     (each as its title, without the alias that follows it)."""
-    tab.wait_for_selector(".md-version__current", state="attached", timeout=10_000)
+    tab.wait_for_selector(".md-version__current", state="attached", timeout=WAIT_MS)
     title = "el => el.firstChild.textContent.trim()"
     links = tab.locator(".md-version__list .md-version__link")
     return {
@@ -304,7 +332,7 @@ def choose_version(tab: Any, version: str) -> None:
     """Open the selector (it opens while the pointer is over it) and click a version."""
     tab.locator(".md-version").first.hover()
     link = tab.locator(".md-version__list .md-version__link", has_text=version).first
-    link.wait_for(state="visible", timeout=5_000)
+    link.wait_for(state="visible", timeout=WAIT_MS)
     link.click()
 
 
@@ -321,7 +349,7 @@ def test_version_selector_lists_both_and_switches(
     def check(tab: Any) -> None:
         # The root redirects to latest, which is the newest release.
         tab.goto(base, wait_until="load")
-        tab.wait_for_url(f"{base}latest/**", timeout=10_000)
+        tab.wait_for_url(f"{base}latest/**", timeout=WAIT_MS)
         assert marker(NEW) in tab.inner_text("article")
         state = selector_state(tab)
         assert state["current"] == NEW
@@ -330,7 +358,7 @@ def test_version_selector_lists_both_and_switches(
         assert tab.locator(".md-version__current .md-version__alias").inner_text() == "latest"
         # Choosing the older version shows the older text, under the older address.
         choose_version(tab, OLD)
-        tab.wait_for_url(f"{base}{OLD}/**", timeout=10_000)
+        tab.wait_for_url(f"{base}{OLD}/**", timeout=WAIT_MS)
         tab.wait_for_load_state("load")
         article = tab.inner_text("article")
         assert marker(OLD) in article
@@ -338,7 +366,7 @@ def test_version_selector_lists_both_and_switches(
         assert selector_state(tab)["current"] == OLD
         # And back to the newest, by its number.
         choose_version(tab, NEW)
-        tab.wait_for_url(f"{base}{NEW}/**", timeout=10_000)
+        tab.wait_for_url(f"{base}{NEW}/**", timeout=WAIT_MS)
         tab.wait_for_load_state("load")
         assert marker(NEW) in tab.inner_text("article")
         assert selector_state(tab)["current"] == NEW
@@ -365,7 +393,7 @@ def test_equation_link_into_older_version_resolves(
                 return window.scrollY > 0 && box.top >= 0 && box.top < window.innerHeight;
             }""",
             arg=EQUATION_ID,
-            timeout=5_000,
+            timeout=WAIT_MS,
         )
         # A numbered equation (n.k) of this chapter n, in the version that was cited.
         number = equation.get_attribute("data-number") or ""
