@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import functools
 import math
-import threading
 from typing import Any, cast
 
 import numpy as np
@@ -82,7 +81,9 @@ _BLOCK_MAX = 4096
 # ufunc call costs more than its arithmetic.
 _DENSE = 64
 _BUFSIZE = 1024
-_kept = threading.local()
+# log's constants as read-only 0-d arrays, one tuple per working dtype: shared by every call
+# and thread, which can only read them.
+_CONSTANTS: dict[np.dtype[Any], tuple[NDArray[Any], ...]] = {}
 _ATOL: dict[np.dtype[Any], float] = {}
 
 
@@ -393,10 +394,13 @@ class _Scratch:
         self.gram = self.prod[0]
         self.q = self.prod.reshape(-1)[: 6 * m].reshape(2, 3, m)
         self.det = self.prod.reshape(-1)[6 * m : 7 * m]
-        kept = getattr(_kept, "constants", None)
-        if kept is None or kept[0].dtype != self.wide:
+        kept = _CONSTANTS.get(self.wide)
+        if kept is None:
             values = (1.0, 2.0, 0.5, _SMALL_ANGLE, _NEAR_PI_TRACE)
-            kept = _kept.constants = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
+            kept = (*(np.array(c, dtype=wide) for c in values), np.array(1.0))
+            for constant in kept:
+                constant.flags.writeable = False
+            kept = _CONSTANTS.setdefault(self.wide, kept)
         self.one, self.two, self.half, self.small, self.near_pi, self.one64 = kept
 
     def fits(self, m: int) -> bool:
