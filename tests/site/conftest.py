@@ -746,6 +746,10 @@ THEME_REGIONS = [
     ".md-header", ".md-search", ".md-sidebar", ".md-nav", ".md-footer", ".md-top",
     ".md-typeset__scrollwrap", ".md-code__nav", ".highlight", ".md-typeset a",
 ]  # fmt: skip
+#: Empties the elements a selector finds (their own box stays, with no content).
+EMPTY_JS = """
+(selector) => { for (const e of document.querySelectorAll(selector)) e.replaceChildren(); }
+"""
 REGIONS_JS = """
 ({ targets, regions }) => targets.map((target) => {
   let element = null;
@@ -839,11 +843,11 @@ class Visitor:
             visit.status = response.status if response is not None else None
             visit.dom = tab.evaluate(INSPECT_JS)
             if transport == "http":
-                visit.axe = self._audit(tab, scheme)
                 if self.shots is not None:
                     name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"
                     visit.screenshot = self.shots / name
                     tab.screenshot(path=str(visit.screenshot), full_page=True)
+                visit.axe = self._audit(tab, scheme)
         finally:
             visit.seconds = time.perf_counter() - start
             tab.close()
@@ -854,15 +858,20 @@ class Visitor:
         """axe-core violations, each node tagged with the theme regions that contain it.
 
         KaTeX's HTML layer is left out: it is aria-hidden (screen readers get KaTeX's MathML)
-        and its colours are the body text's, while checking its thousands of spans would
-        triple the audit time. In the dark palette only the palette-dependent rules run:
-        every other rule sees the same DOM as in the light one.
+        and its colours are the body text's. It is emptied, not only excluded, because axe
+        walks every node of the page even when a rule's results are excluded, and those
+        spans are two thirds of a chapter's elements (half the audit's time). In the dark
+        palette only the palette-dependent rules run: every other rule sees the same DOM as
+        in the light one, and the MathML, visually hidden, has no colours to check, so it is
+        emptied too. The audit runs last on the tab: it leaves the page without its math.
         """
         from axe_playwright_python.sync_playwright import Axe
 
         options: dict[str, Any] = {"resultTypes": ["violations"]}
         if scheme == "dark":
             options["runOnly"] = {"type": "rule", "values": list(PALETTE_RULES)}
+        emptied = ".katex-html, .katex-mathml" if scheme == "dark" else ".katex-html"
+        tab.evaluate(EMPTY_JS, emptied)
         results = Axe().run(tab, context={"exclude": [[".katex-html"]]}, options=options)
         violations: list[dict[str, Any]] = list(results.response.get("violations", []))
         for violation in violations:
