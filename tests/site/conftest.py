@@ -779,6 +779,24 @@ async () => {
 """
 
 
+#: At 1280 px (wide, with a pointer that hovers) the tools over a display's top left (code
+#: links, #, TeX): how many the page has, and the id of each display whose formula they cover.
+EQUATION_TOOLS_JS = """() => {
+  const shown = [...document.querySelectorAll('.equation:not(.equation-restated)')];
+  const covered = shown.flatMap((eq) => {
+    const tools = eq.querySelector('.equation-tools');
+    if (!tools || getComputedStyle(tools).position !== 'absolute') return [];
+    const t = tools.getBoundingClientRect();
+    return [...eq.querySelectorAll('.katex-html .katex-base')].filter((base) => {
+      const b = base.getBoundingClientRect();
+      return b.width > 0 && b.left < t.right && t.left < b.right
+          && b.top < t.bottom && t.top < b.bottom;
+    }).map(() => eq.id);
+  });
+  return { count: document.querySelectorAll('.equation-tools').length, covered };
+}"""
+
+
 #: axe rules whose result depends on the colours, rerun in the dark palette.
 PALETTE_RULES = ("color-contrast", "link-in-text-block")
 #: Parts of the page that are Material's own (theme) markup, by CSS selector.
@@ -810,6 +828,8 @@ class Visit:
     console_errors: list[str] = field(default_factory=list)
     page_errors: list[str] = field(default_factory=list)
     dom: dict[str, Any] = field(default_factory=dict)
+    #: ``EQUATION_TOOLS_JS``'s answer (http visits, at 1280 px).
+    equation_tools: dict[str, Any] = field(default_factory=dict)
     axe: list[dict[str, Any]] | None = None
     screenshot: Path | None = None
     status: int | None = None
@@ -883,6 +903,7 @@ class Visitor:
             visit.status = response.status if response is not None else None
             visit.dom = tab.evaluate(INSPECT_JS)
             if transport == "http":
+                visit.equation_tools = tab.evaluate(EQUATION_TOOLS_JS)
                 if self.shots is not None:
                     name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"
                     visit.screenshot = self.shots / name

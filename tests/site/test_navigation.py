@@ -346,36 +346,20 @@ def test_figure_captions_fit_a_phone(browser: Any, server: Any, site: Any) -> No
     assert not problems, "\n".join(problems)
 
 
-TOOLS_OVER_FORMULA = """() => [...document.querySelectorAll('.equation:not(.equation-restated)')]
-    .flatMap((eq) => {
-        const tools = eq.querySelector('.equation-tools');
-        if (!tools || getComputedStyle(tools).position !== 'absolute') return [];
-        const t = tools.getBoundingClientRect();
-        return [...eq.querySelectorAll('.katex-html .katex-base')].filter((base) => {
-            const b = base.getBoundingClientRect();
-            return b.width > 0 && b.left < t.right && t.left < b.right
-                && b.top < t.bottom && t.top < b.bottom;
-        }).map(() => eq.id);
-    })"""
-
-
-def test_equation_tools_clear_the_formula(browser: Any, server: Any, site: Any) -> None:
+def test_equation_tools_clear_the_formula(visits: Any, site: Any) -> None:
     """At 1280 px the tools shown over a display's top left on hover (code links, #, TeX)
-    cover no part of its formula, however far left a wide formula reaches ((8.9) was)."""
+    cover no part of its formula, however far left a wide formula reaches ((8.9) was).
+    Read from the pages' visits (the same load the page tests check)."""
     pages = [
         name
         for name in site.names()
         if name.endswith(".html") and site.page(name).root.find_all(cls="equation-tools")
     ]
     assert pages
-    context = browser.new_context(viewport={"width": 1280, "height": 900})
     checked, covered = 0, []
     for name in pages:
-        tab = context.new_page()
-        tab.goto(server.url(name), wait_until="load")
-        checked += tab.evaluate("() => document.querySelectorAll('.equation-tools').length")
-        covered += [f"{name}#{eq}" for eq in dict.fromkeys(tab.evaluate(TOOLS_OVER_FORMULA))]
-        tab.close()
-    context.close()
+        tools = visits.get(name, "http", "light").equation_tools
+        checked += tools["count"]
+        covered += [f"{name}#{eq}" for eq in dict.fromkeys(tools["covered"])]
     assert checked > 50, f"only {checked} equations with tools found"
     assert not covered, "tools over the formula of " + ", ".join(covered)
