@@ -12,10 +12,11 @@
   page under the origin, as MkDocs lists them (instant navigation reads only ``<loc>``).
 * ``browser``: Debian's Chromium driven by Playwright, launched once.
 * ``visits``: loads a page over http or ``file://`` in the light or dark palette once, records
-  every request, console message and page error, and what the rendered DOM shows; tests
-  parametrized over (page, transport, scheme) each assert one aspect of the same visit.
+  every request, console message and page error, what the rendered DOM shows and what axe
+  finds; tests parametrized over (page, transport, scheme) each assert one aspect of the
+  same visit (see ``visited_as`` for the pairs each page is visited in).
 
-Full-page screenshots of every http visit are written to ``RODRIGUES_SCREENSHOTS=DIR`` when
+Full-page screenshots of every visit are written to ``RODRIGUES_SCREENSHOTS=DIR`` when
 that is set (they add about a second a page, so they are off by default).
 """
 
@@ -102,6 +103,18 @@ def all_pages() -> list[str]:
     return [*source_pages(), NOT_FOUND]
 
 
+def visited_as(page: str) -> list[tuple[str, str]]:
+    """The (transport, palette) pairs a page is visited in. What differs between http and
+    file:// (addresses, fetches, the search worker) does not depend on the palette, nor the
+    palette on the transport, so each page is loaded twice, each transport and each palette
+    once: light over http, dark over file://. Material's 404 page uses root-absolute URLs (a
+    server serves it at any depth), so it cannot work over file:// and is visited over http
+    in both palettes."""
+    if page == NOT_FOUND:
+        return [("http", "light"), ("http", "dark")]
+    return [("http", "light"), ("file", "dark")]
+
+
 def nav_pages() -> list[str]:
     """The nav's Markdown files in nav order, as built HTML names."""
     return [name.removesuffix(".md") + ".html" for name in nav_files(CONFIG.get("nav", []))]
@@ -124,16 +137,11 @@ def nav_order() -> list[str]:
 def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
     names = metafunc.fixturenames
     if "page" in names and "transport" in names:
-        # The palette and the transport are independent: dark is visited over http only.
-        variants = [("http", "light"), ("http", "dark"), ("file", "light")]
-        params = []
-        for page in all_pages():
-            for transport, scheme in variants:
-                # Material's 404 page uses root-absolute URLs (a server serves it at any
-                # depth), so it cannot work over file:// and is only visited over http.
-                if page == NOT_FOUND and transport == "file":
-                    continue
-                params.append((page, transport, scheme))
+        params = [
+            (page, transport, scheme)
+            for page in all_pages()
+            for transport, scheme in visited_as(page)
+        ]
         if "scheme" in names:
             metafunc.parametrize(
                 ("page", "transport", "scheme"),
@@ -788,7 +796,7 @@ class Visit:
     console_errors: list[str] = field(default_factory=list)
     page_errors: list[str] = field(default_factory=list)
     dom: dict[str, Any] = field(default_factory=dict)
-    #: ``EQUATION_TOOLS_JS``'s answer (http visits, at 1280 px).
+    #: ``EQUATION_TOOLS_JS``'s answer (at 1280 px).
     equation_tools: dict[str, Any] = field(default_factory=dict)
     axe: list[dict[str, Any]] | None = None
     screenshot: Path | None = None
@@ -828,6 +836,11 @@ class Visitor:
             return self.server.url(page)
         return (self.site_dir / page).as_uri()
 
+    def in_palette(self, page: str, scheme: str) -> Visit:
+        """The page's visit in the palette (over the transport it is visited in with it)."""
+        (transport,) = [t for t, s in visited_as(page) if s == scheme]
+        return self.get(page, transport, scheme)
+
     def get(self, page: str, transport: str, scheme: str) -> Visit:
         key = (page, transport, scheme)
         if key not in self.cache:
@@ -862,13 +875,12 @@ class Visitor:
             response = tab.goto(visit.url, wait_until="load")
             visit.status = response.status if response is not None else None
             visit.dom = tab.evaluate(INSPECT_JS)
-            if transport == "http":
-                visit.equation_tools = tab.evaluate(EQUATION_TOOLS_JS)
-                if self.shots is not None:
-                    name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"
-                    visit.screenshot = self.shots / name
-                    tab.screenshot(path=str(visit.screenshot), full_page=True)
-                visit.axe = self._audit(tab, scheme)
+            visit.equation_tools = tab.evaluate(EQUATION_TOOLS_JS)
+            if self.shots is not None:
+                name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"
+                visit.screenshot = self.shots / name
+                tab.screenshot(path=str(visit.screenshot), full_page=True)
+            visit.axe = self._audit(tab, scheme)
         finally:
             visit.seconds = time.perf_counter() - start
             tab.close()

@@ -1,6 +1,7 @@
 """Every page as readers meet it: headless Chromium, over http and file://, light and dark.
 
-Each (page, transport, palette) is loaded once (see ``visits`` in conftest.py); the tests
+Each page is loaded once in each palette, light over http and dark over file:// (see
+``visits`` and ``visited_as`` in conftest.py); the tests
 below each check one thing about that visit, so a failure names the page, the transport, the
 palette and what went wrong.
 """
@@ -113,7 +114,7 @@ def theme_only(violation: dict[str, Any]) -> bool:
 
 
 def test_accessibility(visits: Any, audited_page: str, scheme: str) -> None:
-    visit = visits.get(audited_page, "http", scheme)
+    visit = visits.in_palette(audited_page, scheme)
     assert visit.axe is not None
     bad = [v for v in visit.axe if v.get("impact") in SERIOUS and not theme_only(v)]
     report = []
