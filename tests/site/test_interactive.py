@@ -400,32 +400,11 @@ def test_copy_link_gives_the_address_of_the_view(browser: Any, server: Any) -> N
 
 # --- everywhere, for everyone ---------------------------------------------------------------
 
-#: Each transport, palette and width, and each pair of them, once per figure.
-VARIANTS = [
-    (html, via, palette, width)
-    for html in FIGURES
-    for via, palette, width in (
-        ("http", "light", 1280),
-        ("http", "dark", 390),
-        ("file", "dark", 1280),
-        ("file", "light", 390),
-    )
-]
 
-
-@pytest.mark.parametrize("variant", VARIANTS, ids=["-".join(map(str, v)) for v in VARIANTS])
-def test_figure_works_everywhere(
-    browser: Any, server: Any, variant: tuple[str, str, str, int]
-) -> None:
-    """No console error, no request off the machine, no horizontal scroll, the address follows
-    the controls (file:// too), and axe finds nothing in the figure (http)."""
-    html, via, palette, width = variant
+def works_everywhere(tab: Any, html: str, via: str, palette: str) -> None:
+    """The palette applied, the address following the controls (file:// too), nothing
+    outside the window, and axe finding nothing in the figure (http)."""
     figure = FIGURES[html]
-    ctx = browser.new_context(color_scheme=palette, viewport={"width": width, "height": 900})
-    requests: list[str] = []
-    ctx.on("request", lambda r: requests.append(r.url))
-    url = server.url(html) if via == "http" else server.file_url(html)
-    tab, errors = open_figure(ctx, url, figure)
     expected = "slate" if palette == "dark" else "default"
     assert tab.get_attribute("body", "data-md-color-scheme") == expected
     control = f"#{figure}-phi-number" if figure == EXPLORER else f"#{figure}-angle-number"
@@ -454,10 +433,6 @@ def test_figure_works_everywhere(
         assert not violations, [
             (v["id"], [n["target"] for n in v["nodes"]][:3]) for v in violations
         ]
-    tab.close()
-    ctx.close()
-    assert not [u for u in requests if not is_local(u)], requests
-    assert not errors, errors
 
 
 @pytest.mark.parametrize("html", list(FIGURES))
@@ -790,28 +765,45 @@ IN_VIEW = """
 }
 """
 
-#: The two widths and palettes every figure is driven in.
-READER_VARIANTS = [(html, palette, width) for html in FIGURES for palette in ("light", "dark")
-                   for width in (390, 1280)]  # fmt: skip
+#: Each palette with each width once per figure, and each transport with each palette and
+#: each width: every figure is driven in all four, one page load each.
+READER_VARIANTS = [
+    (html, via, palette, width)
+    for html in FIGURES
+    for via, palette, width in (
+        ("http", "light", 1280),
+        ("http", "dark", 390),
+        ("file", "dark", 1280),
+        ("file", "light", 390),
+    )
+]
 
 
 @pytest.mark.parametrize(
     "variant", READER_VARIANTS, ids=["-".join(map(str, v)) for v in READER_VARIANTS]
 )
-def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str, int]) -> None:
-    """One page load per figure, width and palette: labels clear of each other and of the
-    arrows they do not name over a sweep of views, every drawn arrow labelled and every text
-    inside its SVG; the series colours apart and on the page; the drawing, not the text around
-    it, kept from selection by a drag; an empty or non-number entry put back and explained;
-    the link to the view carrying the figure's anchor, and reopening it lands on the figure
-    with the view and readout on screen while each control is reached."""
-    html, palette, width = variant
+def test_what_a_reader_meets(
+    browser: Any, server: Any, variant: tuple[str, str, str, int]
+) -> None:
+    """One page load per figure, transport, width and palette: no console error, no request
+    off the machine, and what ``works_everywhere`` checks; labels clear of each other and of
+    the arrows they do not name over a sweep of views, every drawn arrow labelled and every
+    text inside its SVG; the series colours apart and on the page; the drawing, not the text
+    around it, kept from selection by a drag; an empty or non-number entry put back and
+    explained; the link to the view carrying the figure's anchor, and reopening it (over
+    http, once at each width) lands on the figure with the view and readout on screen while
+    each control is reached."""
+    html, via, palette, width = variant
     figure = FIGURES[html]
     ctx = browser.new_context(color_scheme=palette, viewport={"width": width, "height": 844})
     # a ceiling for conditions on a machine whose cores are busy, not a delay
     ctx.set_default_timeout(120_000)
-    tab, errors = open_figure(ctx, server.url(html), figure)
-    where = f"{html} at {width} px, {palette}"
+    requests: list[str] = []
+    ctx.on("request", lambda r: requests.append(r.url))
+    url = server.url(html) if via == "http" else server.file_url(html)
+    tab, errors = open_figure(ctx, url, figure)
+    where = f"{html} over {via} at {width} px, {palette}"
+    works_everywhere(tab, html, via, palette)
 
     # the drawing over a sweep of states
     if figure == GEOMETRY:
@@ -906,9 +898,11 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
     tab.wait_for_function("(want) => location.href === want", arg=href)
     shown = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
     tab.close()
-    if (palette == "light") != (width == 390):
-        # reopened at each width once (the palette changes nothing in where things are)
+    if via != "http":
+        # reopened over http at each width once (the palette changes nothing in where
+        # things are, the transport nothing in how an address opens)
         ctx.close()
+        assert not [u for u in requests if not is_local(u)], requests
         assert not errors, errors
         return
     tab, errors2 = open_figure(ctx, href, figure)
@@ -933,4 +927,5 @@ def test_what_a_reader_meets(browser: Any, server: Any, variant: tuple[str, str,
             assert bottom <= spot["height"] + 1, off
     tab.close()
     ctx.close()
+    assert not [u for u in requests if not is_local(u)], requests
     assert not errors + errors2, errors + errors2
