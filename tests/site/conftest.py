@@ -33,7 +33,7 @@ import tempfile
 import threading
 import time
 import urllib.parse
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from html.parser import HTMLParser
 from pathlib import Path
@@ -169,7 +169,8 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 def pytest_collection_finish(session: pytest.Session) -> None:
     """What the selected tests need from the build; the build itself started at once, so that
-    it runs beside the tests collected before the site's (tests/build, tests/library)."""
+    it runs beside the tests collected before the site's (tests/build, tests/library), and
+    the second build and the printing as soon as it is done, beside them too."""
 
     def wanted(name: str) -> bool:
         return any(name in getattr(item, "fixturenames", ()) for item in session.items)
@@ -182,8 +183,19 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     if wanted("built_site"):
         work = Path(tempfile.mkdtemp(prefix="rodrigues-site-"))
         session.config.add_cleanup(functools.partial(shutil.rmtree, work, ignore_errors=True))
-        session.config.add_cleanup(FIRST.stop)  # a session ended early leaves no build running
-        FIRST.start(work / "site")
+        # a session ended early leaves nothing running (cleanups run last added first)
+        for job in (FIRST, SECOND, PRINT):
+            session.config.add_cleanup(job.stop)
+        FIRST.start(work / "site", then=functools.partial(start_followers, work))
+
+
+def start_followers(work: Path) -> None:
+    """What waits for the first build, started when it ends well (on its waiting thread)."""
+    if WANTS_SECOND_BUILD:
+        SECOND.start(work / "second-site")
+    if WANTS_PRINT:
+        (work / "print").mkdir()
+        PRINT.start(work / "site", work / "print", decks=bool(WANTS_DECKS))
 
 
 # ---------------------------------------------------------------------------------------
@@ -208,9 +220,9 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
     if FIRST.proc is None:  # not started at collection (a test asking for it indirectly)
         FIRST.start(tmp_path_factory.mktemp("build") / "site")
     first = FIRST.wait()
-    if WANTS_SECOND_BUILD:
+    if WANTS_SECOND_BUILD and SECOND.proc is None:
         SECOND.start(first.path.parent / "second-site")
-    if WANTS_PRINT:
+    if WANTS_PRINT and PRINT.proc is None:
         PRINT.start(first.path, tmp_path_factory.mktemp("print"), decks=bool(WANTS_DECKS))
     return first
 
@@ -218,8 +230,9 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
 class BackgroundBuild:
     """A clean ``mkdocs build --strict`` of the real project in a process of its own: the
     first at the end of collection (it overlaps with tests/build and tests/library), the
-    second, for the reproducibility test, as soon as the first is done (it overlaps with the
-    browser tests). Waiting for it fails the test on any warning."""
+    second, for the reproducibility test, as soon as the first is done. A thread waits for
+    the build when it has something to start after it (``then``). Waiting for it fails the
+    test on any warning."""
 
     def __init__(self, name: str, *, other_hash_seed: bool = False) -> None:
         self.name = name
@@ -228,8 +241,12 @@ class BackgroundBuild:
         self.path: Path | None = None
         self.started = 0.0
         self.done: BuiltSite | None = None
+        self.waiter: threading.Thread | None = None
+        self.stopped = False
 
-    def start(self, destination: Path) -> None:
+    def start(self, destination: Path, then: Callable[[], None] | None = None) -> None:
+        if self.stopped:
+            return
         env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}
         if self.other_hash_seed:
             # Another hash seed, so that output depending on the order of a set shows up.
@@ -246,18 +263,32 @@ class BackgroundBuild:
             encoding="utf-8",
             env=env,
         )
+        if then is not None:
+            self.waiter = threading.Thread(target=self._collect, args=(then,), daemon=True)
+            self.waiter.start()
+
+    def _collect(self, then: Callable[[], None] | None = None) -> None:
+        assert self.proc is not None
+        assert self.path is not None
+        log, _ = self.proc.communicate(timeout=1800)
+        self.done = BuiltSite(self.path, log, time.perf_counter() - self.started)
+        if then is not None and self.proc.returncode == 0 and not self.stopped:
+            then()
 
     def stop(self) -> None:
+        self.stopped = True
         if self.proc is not None and self.proc.poll() is None:
             self.proc.kill()
-            self.proc.communicate()
+            if self.waiter is None:
+                self.proc.communicate()
 
     def wait(self) -> BuiltSite:
         assert self.proc is not None
-        assert self.path is not None
-        if self.done is None:
-            log, _ = self.proc.communicate(timeout=1800)
-            self.done = BuiltSite(self.path, log, time.perf_counter() - self.started)
+        if self.waiter is not None:
+            self.waiter.join()
+        elif self.done is None:
+            self._collect()
+        assert self.done is not None
         if self.proc.returncode != 0:
             lines = self.done.log.splitlines()
             problems = [ln for ln in lines if "WARNING" in ln or "ERROR" in ln]
@@ -285,8 +316,17 @@ class BackgroundPrint:
         self.out: Path | None = None
         self.decks = False
         self.log: str | None = None
+        self.stopped = False
+
+    def stop(self) -> None:
+        self.stopped = True
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.communicate()
 
     def start(self, site: Path, work: Path, *, decks: bool) -> None:
+        if self.stopped:
+            return
         copy = work / "site"
         shutil.copytree(site, copy)
         self.out = work / "pdf"
