@@ -51,10 +51,12 @@ serve: env
 build: env
 	$(RUN) mkdocs build --strict
 
-# The browser tests need Debian's Chromium; PDF checks need pdftotext (poppler-utils).
+# The browser tests need Debian's Chromium (and its headless-only build, which they drive);
+# PDF checks need pdftotext (poppler-utils).
 browser:
 	@need=""; \
 	command -v chromium >/dev/null || need="$$need chromium"; \
+	command -v chromium-headless-shell >/dev/null || need="$$need chromium-headless-shell"; \
 	command -v pdftotext >/dev/null || need="$$need poppler-utils"; \
 	if [ -n "$$need" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
@@ -63,8 +65,10 @@ browser:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$need; \
 	fi
 
+# The tests drive Chromium's headless-only build: the same engine as the browser, about a
+# quarter less CPU per page (test_pages: 196 CPU-s against 265). CHROMIUM=PATH overrides it.
 test: env browser
-	$(RUN) pytest --cov --cov-report=term-missing:skip-covered
+	CHROMIUM=$${CHROMIUM:-/usr/bin/chromium-headless-shell} $(RUN) pytest --cov --cov-report=term-missing:skip-covered
 
 # The site with its PDFs, as the release publishes it: the book and one handout per chapter
 # (NAME.pdf beside NAME.html), printed by Chromium and linked under each chapter's title, and
