@@ -836,7 +836,7 @@ class Visit:
     console_errors: list[str] = field(default_factory=list)
     page_errors: list[str] = field(default_factory=list)
     dom: dict[str, Any] = field(default_factory=dict)
-    #: ``EQUATION_TOOLS_JS``'s answer (at 1280 px).
+    #: ``EQUATION_TOOLS_JS``'s answer (at 1280 px; light visits only).
     equation_tools: dict[str, Any] = field(default_factory=dict)
     axe: list[dict[str, Any]] | None = None
     screenshot: Path | None = None
@@ -915,7 +915,8 @@ class Visitor:
             response = tab.goto(visit.url, wait_until="load")
             visit.status = response.status if response is not None else None
             visit.dom = tab.evaluate(INSPECT_JS)
-            visit.equation_tools = tab.evaluate(EQUATION_TOOLS_JS)
+            if scheme == "light":  # where things are does not depend on the palette
+                visit.equation_tools = tab.evaluate(EQUATION_TOOLS_JS)
             if self.shots is not None:
                 name = f"{page.replace('/', '_')[: -len('.html')]}-{scheme}.png"
                 visit.screenshot = self.shots / name
