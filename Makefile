@@ -67,8 +67,9 @@ browser:
 
 # The tests drive Chromium's headless-only build: the same engine as the browser, about a
 # quarter less CPU per page (test_pages: 196 CPU-s against 265). CHROMIUM=PATH overrides it.
+# tests/site runs beside the rest, one process each (rodrigues_site/test_suite.py says how).
 test: env browser
-	CHROMIUM=$${CHROMIUM:-/usr/bin/chromium-headless-shell} $(RUN) pytest --cov --cov-report=term-missing:skip-covered
+	CHROMIUM=$${CHROMIUM:-/usr/bin/chromium-headless-shell} $(RUN) python -m rodrigues_site.test_suite
 
 # The site with its PDFs, as the release publishes it: the book and one handout per chapter
 # (NAME.pdf beside NAME.html), printed by Chromium and linked under each chapter's title, and
