@@ -76,10 +76,12 @@ def main(argv: list[str]) -> int:
         sys.stdout.flush()
         coverage = [sys.executable, "-m", "coverage"]
         combined = Path(work) / "coverage"
+        # A part that crashed before its end wrote no data; the report then fails on the gate.
+        written = [str(path) for path in data.values() if path.exists()]
         subprocess.run(
-            [*coverage, "combine", "-q", f"--data-file={combined}", *map(str, data.values())],
+            [*coverage, "combine", "-q", f"--data-file={combined}", *written],
             cwd=ROOT,
-            check=True,
+            check=False,
         )
         report = subprocess.run(
             [*coverage, "report", f"--data-file={combined}", "--skip-covered"],
