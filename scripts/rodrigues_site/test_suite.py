@@ -1,20 +1,22 @@
-"""``make test``: the whole pytest suite as two processes side by side, one per core.
+"""``make test``: the whole pytest suite as three processes side by side.
 
 Usage::
 
     python -m rodrigues_site.test_suite [PYTEST_ARGS ...]
 
-The site tests (``tests/site``: a strict build, the PDFs, every page in Chromium) and the
-rest (the library's tests, the build's, the doctests in ``src`` and README.md) share no
-fixture, so they run at once: the rest is about a third of the work, and run one after the
-other it left a core idle. The two parts are every folder of tests between them (the rest is
-pytest's configured ``testpaths`` with ``tests/site`` ignored).
+The site tests (``tests/site``: a strict build, the PDFs, every page in Chromium), the
+build's (``tests/build``) and the library's with the doctests (the rest of pytest's
+configured ``testpaths``: ``src``, ``tests/library``, README.md) share no fixture, so they
+run at once, and the machine's two cores stay busy: run one after the other, the first
+phase left a core idle for minutes. Between them the parts are every folder of tests (the
+last is the configured ``testpaths`` with the other two ignored, so a new folder lands
+there).
 
-The site part's output is shown as it runs; the rest's is kept and shown when the site part
-ends, so that neither interleaves with the other. Coverage is measured in both (``coverage run``)
-and combined; its report, and the gate in pyproject.toml's ``[tool.coverage.report]``, come
-last. The exit status is 0 only when both parts pass and the coverage gate holds.
-PYTEST_ARGS are given to both parts (``-x``, ``-k NAME``, ``--durations=20``...).
+The site part's output is shown as it runs; the others' is kept and shown when it ends, so
+that none interleaves with another. Coverage is measured in the library's part only (see
+``PARTS``); its report, and the gate in pyproject.toml's ``[tool.coverage.report]``, come
+last. The exit status is 0 only when every part passes and the coverage gate holds.
+PYTEST_ARGS are given to every part (``-x``, ``-k NAME``, ``--durations=20``...).
 """
 
 from __future__ import annotations
@@ -29,72 +31,76 @@ from pathlib import Path
 from rodrigues_site.paths import ROOT
 
 SITE_TESTS = "tests/site"
+BUILD_TESTS = "tests/build"
 
 
 @dataclass(frozen=True)
 class Part:
     name: str
     paths: tuple[str, ...]
+    measured: bool  # run under coverage
 
     def command(self, data_file: Path, extra: list[str]) -> list[str]:
-        """This part's pytest, under coverage writing to ``data_file``."""
-        coverage = [sys.executable, "-m", "coverage", "run", f"--data-file={data_file}"]
-        return [*coverage, "-m", "pytest", *self.paths, *extra]
+        """This part's pytest, under coverage writing to ``data_file`` when measured."""
+        coverage = ["-m", "coverage", "run", f"--data-file={data_file}"] if self.measured else []
+        return [sys.executable, *coverage, "-m", "pytest", *self.paths, *extra]
 
 
-#: The part shown live first, then the part kept until it ends.
+#: The part shown live first, then those kept until it ends. Only the library's tests are
+#: measured: coverage is of what they check, not of what the figures and the site happen to
+#: call, and under coverage's tracer the build's and the site's tests took twice the CPU time.
 PARTS = (
-    Part("site", (SITE_TESTS,)),
-    Part("library, build and doctests", (f"--ignore={SITE_TESTS}",)),
+    Part("site", (SITE_TESTS,), measured=False),
+    Part("build", (BUILD_TESTS,), measured=False),
+    Part("library and doctests", (f"--ignore={SITE_TESTS}", f"--ignore={BUILD_TESTS}"), True),
 )
 
 
+def outcome(code: int) -> str:
+    return "passed" if code == 0 else f"FAILED (exit {code})"
+
+
 def main(argv: list[str]) -> int:
-    shown, kept = PARTS
+    shown, *kept = PARTS
+    codes: dict[str, int] = {}
     with tempfile.TemporaryDirectory(prefix="rodrigues-tests-") as work:
-        data = {part.name: Path(work) / f"coverage-{n}" for n, part in enumerate(PARTS)}
-        log_path = Path(work) / "kept.log"
+        data = Path(work) / "coverage"
+        logs = {part.name: Path(work) / f"part-{n}.log" for n, part in enumerate(kept)}
         started = time.perf_counter()
-        with log_path.open("w", encoding="utf-8") as log:
-            background = subprocess.Popen(
-                kept.command(data[kept.name], argv), cwd=ROOT, stdout=log,
-                stderr=subprocess.STDOUT,
-            )  # fmt: skip
-            try:
-                shown_rc = subprocess.run(
-                    shown.command(data[shown.name], argv), cwd=ROOT, check=False
-                ).returncode
-                shown_time = time.perf_counter() - started
-                kept_rc = background.wait()
-            except BaseException:
-                background.kill()
-                background.wait()
-                raise
-        kept_time = time.perf_counter() - started  # ended no later than this
-        print(f"\n{'=' * 20} the {kept.name} tests, run beside the above {'=' * 20}")
-        sys.stdout.write(log_path.read_text(encoding="utf-8", errors="replace"))
+        background = {}
+        try:
+            for part in kept:
+                with logs[part.name].open("w", encoding="utf-8") as log:
+                    background[part.name] = subprocess.Popen(
+                        part.command(data, argv), cwd=ROOT, stdout=log, stderr=subprocess.STDOUT
+                    )
+            codes[shown.name] = subprocess.run(
+                shown.command(data, argv), cwd=ROOT, check=False
+            ).returncode
+            shown_time = time.perf_counter() - started
+            for name, proc in background.items():
+                codes[name] = proc.wait()
+        finally:
+            for proc in background.values():
+                if proc.poll() is None:
+                    proc.kill()
+                    proc.wait()
+        for part in kept:
+            print(f"\n{'=' * 20} {part.name}: run beside the above {'=' * 20}")
+            sys.stdout.write(logs[part.name].read_text(encoding="utf-8", errors="replace"))
         sys.stdout.flush()
-        coverage = [sys.executable, "-m", "coverage"]
-        combined = Path(work) / "coverage"
         # A part that crashed before its end wrote no data; the report then fails on the gate.
-        written = [str(path) for path in data.values() if path.exists()]
-        subprocess.run(
-            [*coverage, "combine", "-q", f"--data-file={combined}", *written],
-            cwd=ROOT,
-            check=False,
-        )
-        report = subprocess.run(
-            [*coverage, "report", f"--data-file={combined}", "--skip-covered"],
+        codes["coverage"] = subprocess.run(
+            [sys.executable, "-m", "coverage", "report", f"--data-file={data}", "--skip-covered"],
             cwd=ROOT,
             check=False,
         ).returncode
     print(
-        f"\n{shown.name}: {'passed' if shown_rc == 0 else f'FAILED (exit {shown_rc})'}"
-        f" in {shown_time:.0f} s; {kept.name}: "
-        f"{'passed' if kept_rc == 0 else f'FAILED (exit {kept_rc})'}, done by {kept_time:.0f} s;"
-        f" coverage {'held' if report == 0 else 'under its gate'}"
+        f"\n{shown.name}: {outcome(codes[shown.name])} in {shown_time:.0f} s; "
+        + "; ".join(f"{part.name}: {outcome(codes[part.name])}" for part in kept)
+        + f"; coverage {'held' if codes['coverage'] == 0 else 'under its gate'}"
     )
-    return 0 if shown_rc == kept_rc == report == 0 else 1
+    return 0 if not any(codes.values()) else 1
 
 
 if __name__ == "__main__":

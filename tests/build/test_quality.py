@@ -54,9 +54,9 @@ def passes(proc: subprocess.CompletedProcess[str]) -> None:
 #: before theirs (tests/build/conftest.py); each test checks its own command's result.
 BACKGROUND = {
     "test_mypy_strict": lambda: [tool("mypy"), "--no-incremental"],
-    "test_the_two_parts_of_make_test_collect_every_folder_of_tests": lambda: [
+    "test_the_parts_of_make_test_collect_every_folder_of_tests": lambda: [
         sys.executable, "-m", "pytest", "--collect-only", "-q", "-p", "no:cacheprovider",
-        *test_suite.PARTS[1].paths,
+        *test_suite.PARTS[-1].paths,
     ],
 }  # fmt: skip
 
@@ -215,27 +215,29 @@ def test_docstring_crossrefs_in_the_short_form(path: Path) -> None:
         )
 
 
-def test_the_two_parts_of_make_test_collect_every_folder_of_tests(
+def test_the_parts_of_make_test_collect_every_folder_of_tests(
     background_run: subprocess.CompletedProcess[str],
 ) -> None:
-    """`make test` runs tests/site in one process and the rest in another: between them they
-    collect each folder of tests/, and none twice.
+    """`make test` runs tests/site, tests/build and the rest in processes of their own:
+    between them they collect each folder of tests/, and none twice.
 
-    The rest is pytest's configured testpaths with tests/site ignored; pytest's default
+    The rest is pytest's configured testpaths with the other two ignored; pytest's default
     `norecursedirs` holds "build", which once left tests/build out of every run that collected
     `tests` as a whole (the list in pyproject.toml leaves it out)."""
     proc = background_run
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-    assert test_suite.PARTS[0].paths == (test_suite.SITE_TESTS,)
+    *named, _rest = test_suite.PARTS
+    assert [part.paths for part in named] == [(test_suite.SITE_TESTS,), (test_suite.BUILD_TESTS,)]
+    alone = {"site", "build"}
     folders = {
         line.split("/")[1] for line in proc.stdout.splitlines() if line.startswith("tests/")
     }
     expected = {
         p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and any(p.glob("test_*.py"))
     }
-    assert "site" not in folders, "the rest part collects tests/site as well"
-    assert expected - {"site"} <= folders, (
-        f"in neither part of `make test`: {sorted(expected - {'site'} - folders)}"
+    assert not folders & alone, f"collected twice: {sorted(folders & alone)}"
+    assert expected - alone <= folders, (
+        f"in no part of `make test`: {sorted(expected - alone - folders)}"
     )
     assert {"library", "build", "site"} <= expected
     assert any(line.startswith("src/") for line in proc.stdout.splitlines()), "no doctests"
