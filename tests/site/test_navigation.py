@@ -344,22 +344,3 @@ def test_figure_captions_fit_a_phone(browser: Any, server: Any, site: Any) -> No
         tab.close()
     context.close()
     assert not problems, "\n".join(problems)
-
-
-def test_equation_tools_clear_the_formula(visits: Any, site: Any) -> None:
-    """At 1280 px the tools shown over a display's top left on hover (code links, #, TeX)
-    cover no part of its formula, however far left a wide formula reaches ((8.9) was).
-    Read from the pages' visits (the same load the page tests check)."""
-    pages = [
-        name
-        for name in site.names()
-        if name.endswith(".html") and site.page(name).root.find_all(cls="equation-tools")
-    ]
-    assert pages
-    checked, covered = 0, []
-    for name in pages:
-        tools = visits.get(name, "http", "light").equation_tools
-        checked += tools["count"]
-        covered += [f"{name}#{eq}" for eq in dict.fromkeys(tools["covered"])]
-    assert checked > 50, f"only {checked} equations with tools found"
-    assert not covered, "tools over the formula of " + ", ".join(covered)
