@@ -67,7 +67,7 @@ browser:
 
 # The tests drive Chromium's headless-only build: the same engine as the browser, about a
 # quarter less CPU per page (test_pages: 196 CPU-s against 265). CHROMIUM=PATH overrides it.
-# The site's tests (in two parts), the build's and the library's run side by side (rodrigues_site/test_suite.py).
+# tests/site, tests/build and the library's tests run side by side (rodrigues_site/test_suite.py).
 test: env browser
 	CHROMIUM=$${CHROMIUM:-/usr/bin/chromium-headless-shell} $(RUN) python -m rodrigues_site.test_suite
 

@@ -1,4 +1,4 @@
-"""``make test``: the whole pytest suite as four processes side by side.
+"""``make test``: the whole pytest suite as three processes side by side.
 
 Usage::
 
@@ -8,24 +8,19 @@ The site tests (``tests/site``: a strict build, the PDFs, every page in Chromium
 build's (``tests/build``) and the library's with the doctests (the rest of pytest's
 configured ``testpaths``: ``src``, ``tests/library``, README.md) share no fixture, so they
 run at once, and the machine's two cores stay busy: run one after the other, the first
-phase left a core idle for minutes. The site tests are two parts themselves, which share
-one build (``RODRIGUES_SITE_SHARE`` and ``RODRIGUES_SITE_FROM``, see tests/site/conftest.py):
-the tests of the interactive figures and of navigation drive Chromium for minutes, beside
-the others. Between them the parts are every folder of tests (the last is the configured
-``testpaths`` with the others ignored, so a new folder lands there).
+phase left a core idle for minutes. Between them the parts are every folder of tests (the
+last is the configured ``testpaths`` with the other two ignored, so a new folder lands
+there).
 
 The site part's output is shown as it runs; the others' is kept and shown when it ends, so
 that none interleaves with another. Coverage is measured in the library's part only (see
 ``PARTS``); its report, and the gate in pyproject.toml's ``[tool.coverage.report]``, come
 last. The exit status is 0 only when every part passes and the coverage gate holds.
-PYTEST_ARGS are given to every part (``-x``, ``-k NAME``, ``--durations=20``...); with them,
-a part left nothing to run is no failure, and the coverage gate, which is about every test of
-the library, is reported but not applied.
+PYTEST_ARGS are given to every part (``-x``, ``-k NAME``, ``--durations=20``...).
 """
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import tempfile
@@ -36,8 +31,6 @@ from pathlib import Path
 from rodrigues_site.paths import ROOT
 
 SITE_TESTS = "tests/site"
-#: The site tests run in a process of their own, beside the other site tests.
-SITE_BESIDE = ("tests/site/test_interactive.py", "tests/site/test_navigation.py")
 BUILD_TESTS = "tests/build"
 
 
@@ -45,9 +38,7 @@ BUILD_TESTS = "tests/build"
 class Part:
     name: str
     paths: tuple[str, ...]
-    measured: bool = False  # run under coverage
-    #: The variable naming the folder the site tests share their build in, if they do.
-    share: str | None = None
+    measured: bool  # run under coverage
 
     def command(self, data_file: Path, extra: list[str]) -> list[str]:
         """This part's pytest, under coverage writing to ``data_file`` when measured."""
@@ -59,22 +50,13 @@ class Part:
 #: measured: coverage is of what they check, not of what the figures and the site happen to
 #: call, and under coverage's tracer the build's and the site's tests took twice the CPU time.
 PARTS = (
-    Part(
-        "site", (SITE_TESTS, *(f"--ignore={p}" for p in SITE_BESIDE)), share="RODRIGUES_SITE_SHARE"
-    ),
-    Part("site: interactive figures, navigation", SITE_BESIDE, share="RODRIGUES_SITE_FROM"),
-    Part("build", (BUILD_TESTS,)),
+    Part("site", (SITE_TESTS,), measured=False),
+    Part("build", (BUILD_TESTS,), measured=False),
     Part("library and doctests", (f"--ignore={SITE_TESTS}", f"--ignore={BUILD_TESTS}"), True),
 )
 
 
-#: pytest's exit status when a part's selection (``-k``) leaves it nothing to run.
-NOTHING_SELECTED = 5
-
-
 def outcome(code: int) -> str:
-    if code == NOTHING_SELECTED:
-        return "nothing selected"
     return "passed" if code == 0 else f"FAILED (exit {code})"
 
 
@@ -83,12 +65,6 @@ def main(argv: list[str]) -> int:
     codes: dict[str, int] = {}
     with tempfile.TemporaryDirectory(prefix="rodrigues-tests-") as work:
         data = Path(work) / "coverage"
-        share = Path(work) / "site-build"
-        share.mkdir()
-
-        def env(part: Part) -> dict[str, str]:
-            return {**os.environ, **({part.share: str(share)} if part.share else {})}
-
         logs = {part.name: Path(work) / f"part-{n}.log" for n, part in enumerate(kept)}
         started = time.perf_counter()
         background = {}
@@ -96,11 +72,10 @@ def main(argv: list[str]) -> int:
             for part in kept:
                 with logs[part.name].open("w", encoding="utf-8") as log:
                     background[part.name] = subprocess.Popen(
-                        part.command(data, argv), cwd=ROOT, env=env(part), stdout=log,
-                        stderr=subprocess.STDOUT,
-                    )  # fmt: skip
+                        part.command(data, argv), cwd=ROOT, stdout=log, stderr=subprocess.STDOUT
+                    )
             codes[shown.name] = subprocess.run(
-                shown.command(data, argv), cwd=ROOT, env=env(shown), check=False
+                shown.command(data, argv), cwd=ROOT, check=False
             ).returncode
             shown_time = time.perf_counter() - started
             for name, proc in background.items():
@@ -115,20 +90,17 @@ def main(argv: list[str]) -> int:
             sys.stdout.write(logs[part.name].read_text(encoding="utf-8", errors="replace"))
         sys.stdout.flush()
         # A part that crashed before its end wrote no data; the report then fails on the gate.
-        gate = subprocess.run(
+        codes["coverage"] = subprocess.run(
             [sys.executable, "-m", "coverage", "report", f"--data-file={data}", "--skip-covered"],
             cwd=ROOT,
             check=False,
         ).returncode
-        codes["coverage"] = 0 if argv else gate
     print(
         f"\n{shown.name}: {outcome(codes[shown.name])} in {shown_time:.0f} s; "
         + "; ".join(f"{part.name}: {outcome(codes[part.name])}" for part in kept)
-        + f"; coverage {'held' if gate == 0 else 'under its gate'}"
-        + (" (not applied to a selection)" if argv and gate else "")
+        + f"; coverage {'held' if codes['coverage'] == 0 else 'under its gate'}"
     )
-    allowed = {0, NOTHING_SELECTED} if argv else {0}
-    return 0 if set(codes.values()) <= allowed else 1
+    return 0 if not any(codes.values()) else 1
 
 
 if __name__ == "__main__":

@@ -218,19 +218,16 @@ def test_docstring_crossrefs_in_the_short_form(path: Path) -> None:
 def test_the_parts_of_make_test_collect_every_folder_of_tests(
     background_run: subprocess.CompletedProcess[str],
 ) -> None:
-    """`make test` runs tests/site (in two parts), tests/build and the rest in processes of
-    their own: between them they collect each folder of tests/, and none twice.
+    """`make test` runs tests/site, tests/build and the rest in processes of their own:
+    between them they collect each folder of tests/, and none twice.
 
     The rest is pytest's configured testpaths with the other two ignored; pytest's default
     `norecursedirs` holds "build", which once left tests/build out of every run that collected
     `tests` as a whole (the list in pyproject.toml leaves it out)."""
     proc = background_run
     assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
-    site, beside, build, _rest = test_suite.PARTS
-    # the site tests are two parts: each file of the second is left out of the first
-    assert site.paths == (test_suite.SITE_TESTS, *(f"--ignore={p}" for p in beside.paths))
-    assert all((ROOT / p).is_file() and p.startswith("tests/site/") for p in beside.paths)
-    assert build.paths == (test_suite.BUILD_TESTS,)
+    *named, _rest = test_suite.PARTS
+    assert [part.paths for part in named] == [(test_suite.SITE_TESTS,), (test_suite.BUILD_TESTS,)]
     alone = {"site", "build"}
     folders = {
         line.split("/")[1] for line in proc.stdout.splitlines() if line.startswith("tests/")

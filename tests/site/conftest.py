@@ -2,10 +2,7 @@
 
 * ``site_dir``: the real site, built once per session with ``mkdocs build --strict`` into a
   temporary directory. Set ``RODRIGUES_SITE_DIR`` to an already built site to skip the build
-  (handy while iterating on the tests; the build itself is then not tested). ``make test``
-  runs the site tests in two processes that share one build: the one given
-  ``RODRIGUES_SITE_SHARE=DIR`` builds into ``DIR/site``, leaves it there and writes how the
-  build ended to ``DIR/built``; the one given ``RODRIGUES_SITE_FROM=DIR`` waits for that.
+  (handy while iterating on the tests; the build itself is then not tested).
 * ``site``: every built HTML page parsed once (no browser), for the link and equation checks.
 * ``server``: a threaded HTTP server for the site on 127.0.0.1 (port 8000 when free).
   Material's instant navigation only takes over links listed in ``sitemap.xml``, whose URLs
@@ -29,6 +26,7 @@ import functools
 import http.server
 import os
 import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -57,8 +55,6 @@ from rodrigues_site.chromium_flags import HEADLESS_FLAGS
 
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
-SHARE_TO = os.environ.get("RODRIGUES_SITE_SHARE")
-SHARE_FROM = os.environ.get("RODRIGUES_SITE_FROM")
 PREFERRED_PORT = 8000
 #: The page made by the theme, not from docs/*.md.
 NOT_FOUND = "404.html"
@@ -182,48 +178,19 @@ def pytest_collection_finish(session: pytest.Session) -> None:
     WANTS_SECOND_BUILD.extend([True] if wanted("second_build") else [])
     WANTS_PRINT.extend([True] if wanted("printed") else [])
     WANTS_DECKS.extend([True] if wanted("deck_pdfs") else [])
-    if session.config.option.collectonly or os.environ.get("RODRIGUES_SITE_DIR") or SHARE_FROM:
+    if session.config.option.collectonly or os.environ.get("RODRIGUES_SITE_DIR"):
         return
-    if not wanted("built_site"):
-        if SHARE_TO:  # the other process builds for itself
-            share_outcome("none")
-        return
-    if SHARE_TO:
-        work = Path(SHARE_TO)  # removed by whoever made it, once both processes are done
-        session.config.add_cleanup(share_stopped)
-    else:
+    if wanted("built_site"):
         work = Path(tempfile.mkdtemp(prefix="rodrigues-site-"))
         session.config.add_cleanup(functools.partial(shutil.rmtree, work, ignore_errors=True))
-    # a session ended early leaves nothing running (cleanups run last added first)
-    for job in (FIRST, SECOND, PRINT):
-        session.config.add_cleanup(job.stop)
-    FIRST.start(work / "site", then=functools.partial(first_build_ended, work))
+        # a session ended early leaves nothing running (cleanups run last added first)
+        for job in (FIRST, SECOND, PRINT):
+            session.config.add_cleanup(job.stop)
+        FIRST.start(work / "site", then=functools.partial(start_followers, work))
 
 
-def share_outcome(outcome: str) -> None:
-    """Tell the process waiting on ``RODRIGUES_SITE_SHARE`` how the build ended."""
-    assert SHARE_TO is not None
-    note = Path(SHARE_TO) / "built"
-    note.with_suffix(".tmp").write_text(outcome, encoding="utf-8")
-    note.with_suffix(".tmp").replace(note)  # whole or absent for the reader
-
-
-def share_stopped() -> None:
-    """At the end of the session: a build stopped before its end is a failure to share."""
-    assert SHARE_TO is not None
-    if not (Path(SHARE_TO) / "built").exists():
-        share_outcome("stopped")
-
-
-def first_build_ended(work: Path) -> None:
-    """On the first build's waiting thread, when it ends: the note for the process sharing
-    it, then what waits for the build, when it went well."""
-    assert FIRST.proc is not None
-    succeeded = FIRST.proc.returncode == 0
-    if SHARE_TO:
-        share_outcome("ok" if succeeded else "failed")
-    if not succeeded:
-        return
+def start_followers(work: Path) -> None:
+    """What waits for the first build, started when it ends well (on its waiting thread)."""
     if WANTS_SECOND_BUILD:
         SECOND.start(work / "second-site")
     if WANTS_PRINT:
@@ -250,10 +217,6 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
         if not (path / "sitemap.xml").is_file():
             pytest.fail(f"RODRIGUES_SITE_DIR={given} holds no built site (no sitemap.xml)")
         return BuiltSite(path, "", 0.0)
-    if SHARE_FROM:
-        shared = shared_build(Path(SHARE_FROM))
-        if shared is not None:
-            return shared
     if FIRST.proc is None:  # not started at collection (a test asking for it indirectly)
         FIRST.start(tmp_path_factory.mktemp("build") / "site")
     first = FIRST.wait()
@@ -262,27 +225,6 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
     if WANTS_PRINT and PRINT.proc is None:
         PRINT.start(first.path, tmp_path_factory.mktemp("print"), decks=bool(WANTS_DECKS))
     return first
-
-
-def shared_build(share: Path) -> BuiltSite | None:
-    """The build of the process given ``RODRIGUES_SITE_SHARE=share``, once it has ended; None
-    when that process builds nothing (none of its selected tests needs the site)."""
-    note = share / "built"
-    started = time.perf_counter()
-    while not note.exists():
-        if time.perf_counter() - started > PATIENCE:
-            pytest.fail(f"no build shared in {share} after {PATIENCE:.0f} s", pytrace=False)
-        time.sleep(0.2)
-    outcome = note.read_text(encoding="utf-8")
-    if outcome == "none":
-        return None
-    if outcome != "ok":
-        pytest.fail(
-            "the shared `mkdocs build --strict` failed: its warnings are in the output of the "
-            "site tests that made it",
-            pytrace=False,
-        )
-    return BuiltSite(share / "site", "", time.perf_counter() - started)
 
 
 class BackgroundBuild:
@@ -330,7 +272,7 @@ class BackgroundBuild:
         assert self.path is not None
         log, _ = self.proc.communicate(timeout=1800)
         self.done = BuiltSite(self.path, log, time.perf_counter() - self.started)
-        if then is not None and not self.stopped:
+        if then is not None and self.proc.returncode == 0 and not self.stopped:
             then()
 
     def stop(self) -> None:
@@ -689,13 +631,20 @@ class Server:
         return (self.site_dir / page).as_uri()
 
 
+def port_is_free(port: int) -> bool:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        try:
+            probe.bind(("127.0.0.1", port))
+        except OSError:
+            return False
+    return True
+
+
 @pytest.fixture(scope="session")
 def server(site_dir: Path) -> Iterator[Server]:
+    port = PREFERRED_PORT if port_is_free(PREFERRED_PORT) else 0
     handler = functools.partial(QuietHandler, directory=str(site_dir))
-    try:
-        httpd = http.server.ThreadingHTTPServer(("127.0.0.1", PREFERRED_PORT), handler)
-    except OSError:  # taken, perhaps by the other process of site tests
-        httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)
     httpd.daemon_threads = True
     port = httpd.server_address[1]
     origin = f"http://127.0.0.1:{port}/"
