@@ -16,7 +16,9 @@ The site part's output is shown as it runs; the others' is kept and shown when i
 that none interleaves with another. Coverage is measured in the library's part only (see
 ``PARTS``); its report, and the gate in pyproject.toml's ``[tool.coverage.report]``, come
 last. The exit status is 0 only when every part passes and the coverage gate holds.
-PYTEST_ARGS are given to every part (``-x``, ``-k NAME``, ``--durations=20``...).
+PYTEST_ARGS are given to every part (``-x``, ``-k NAME``, ``--durations=20``...); with them,
+a part left nothing to run is no failure, and the coverage gate, which is about every test of
+the library, is reported but not applied.
 """
 
 from __future__ import annotations
@@ -56,7 +58,13 @@ PARTS = (
 )
 
 
+#: pytest's exit status when a part's selection (``-k``) leaves it nothing to run.
+NOTHING_SELECTED = 5
+
+
 def outcome(code: int) -> str:
+    if code == NOTHING_SELECTED:
+        return "nothing selected"
     return "passed" if code == 0 else f"FAILED (exit {code})"
 
 
@@ -90,17 +98,20 @@ def main(argv: list[str]) -> int:
             sys.stdout.write(logs[part.name].read_text(encoding="utf-8", errors="replace"))
         sys.stdout.flush()
         # A part that crashed before its end wrote no data; the report then fails on the gate.
-        codes["coverage"] = subprocess.run(
+        gate = subprocess.run(
             [sys.executable, "-m", "coverage", "report", f"--data-file={data}", "--skip-covered"],
             cwd=ROOT,
             check=False,
         ).returncode
+        codes["coverage"] = 0 if argv else gate
     print(
         f"\n{shown.name}: {outcome(codes[shown.name])} in {shown_time:.0f} s; "
         + "; ".join(f"{part.name}: {outcome(codes[part.name])}" for part in kept)
-        + f"; coverage {'held' if codes['coverage'] == 0 else 'under its gate'}"
+        + f"; coverage {'held' if gate == 0 else 'under its gate'}"
+        + (" (not applied to a selection)" if argv and gate else "")
     )
-    return 0 if not any(codes.values()) else 1
+    allowed = {0, NOTHING_SELECTED} if argv else {0}
+    return 0 if set(codes.values()) <= allowed else 1
 
 
 if __name__ == "__main__":
