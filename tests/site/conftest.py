@@ -190,11 +190,12 @@ def pytest_collection_finish(session: pytest.Session) -> None:
 
 
 def start_followers(work: Path) -> None:
-    """What waits for the first build, started when it ends well (on its waiting thread)."""
-    if WANTS_SECOND_BUILD:
+    """What waits for the first build (in ``work/site``), started when it ends well: on its
+    waiting thread, or by ``built_site`` when nothing started them yet."""
+    if WANTS_SECOND_BUILD and SECOND.proc is None:
         SECOND.start(work / "second-site")
-    if WANTS_PRINT:
-        (work / "print").mkdir()
+    if WANTS_PRINT and PRINT.proc is None:
+        (work / "print").mkdir(exist_ok=True)
         PRINT.start(work / "site", work / "print", decks=bool(WANTS_DECKS))
 
 
@@ -220,10 +221,7 @@ def built_site(tmp_path_factory: pytest.TempPathFactory) -> BuiltSite:
     if FIRST.proc is None:  # not started at collection (a test asking for it indirectly)
         FIRST.start(tmp_path_factory.mktemp("build") / "site")
     first = FIRST.wait()
-    if WANTS_SECOND_BUILD and SECOND.proc is None:
-        SECOND.start(first.path.parent / "second-site")
-    if WANTS_PRINT and PRINT.proc is None:
-        PRINT.start(first.path, tmp_path_factory.mktemp("print"), decks=bool(WANTS_DECKS))
+    start_followers(first.path.parent)
     return first
 
 
