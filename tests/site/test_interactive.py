@@ -314,68 +314,75 @@ CONTROLS_JS = f"""
 """
 
 
-#: (page, figure, control, key pressed three times, attribute, its value then, in the address)
-KEYBOARD = [
-    (EXPLORER_PAGE, EXPLORER, "phi-range", "ArrowRight", "data-phi", "2.3", "phi=2.3"),
-    (EXPLORER_PAGE, EXPLORER, "terms-range", "ArrowUp", "data-terms", "8", "N=8"),
-    (GEOMETRY_PAGE, GEOMETRY, "angle-range", "ArrowRight", "data-angle-degrees", "123", "angle=123"),
-    (GEOMETRY_PAGE, GEOMETRY, "view-az-range", "ArrowLeft", "data-view", "47,24", "view=47%2C24"),
-]  # fmt: skip
+#: Per figure, its page, then its controls in the order they are tried: (control, key pressed
+#: three times, attribute, its value then, in the address). Both are tried in one page load.
+KEYBOARD = {
+    EXPLORER: (EXPLORER_PAGE, [
+        ("phi-range", "ArrowRight", "data-phi", "2.3", "phi=2.3"),
+        ("terms-range", "ArrowUp", "data-terms", "8", "N=8"),
+    ]),
+    GEOMETRY: (GEOMETRY_PAGE, [
+        ("angle-range", "ArrowRight", "data-angle-degrees", "123", "angle=123"),
+        ("view-az-range", "ArrowLeft", "data-view", "47,24", "view=47%2C24"),
+    ]),
+}  # fmt: skip
 
 
-@pytest.mark.parametrize("case", KEYBOARD, ids=[c[2] for c in KEYBOARD])
+@pytest.mark.parametrize("figure", list(KEYBOARD))
 def test_keyboard_changes_the_state_and_the_address(
-    context: Any, server: Any, case: tuple[str, str, str, str, str, str, str]
+    context: Any, server: Any, figure: str
 ) -> None:
-    html, figure, control, key, attribute, expected, query = case
+    html, controls = KEYBOARD[figure]
     tab, errors = open_figure(context, server.url(html), figure)
     order = tab.evaluate(CONTROLS_JS, figure)
-    assert f"{figure}-{control}" in order
+    assert {f"{figure}-{c[0]}" for c in controls} <= set(order), order
     tab.focus("[data-test-before]")
     reached = []
     for _ in order:
         tab.keyboard.press("Tab")
         reached.append(tab.evaluate("() => document.activeElement.getAttribute('data-test-i')"))
     assert reached == order, f"Tab order {reached}, expected every control in turn: {order}"
-    tab.focus(f"#{figure}-{control}")
-    before = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
     history = tab.evaluate("() => history.length")
-    for _ in range(3):
-        tab.keyboard.press(key)
-    after = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
-    assert tab.get_attribute(f"#{figure}", attribute) == expected, after
-    changed = {k for k in after if after[k] != before.get(k)}
-    if figure == EXPLORER:
-        assert {"error", "bound"} & changed, f"the numbers did not change: {changed}"
-        phi, n = float(after["phi"]), int(after["terms"])
-        assert close(float(after["error"]), float(truncation_error(phi, n)))
-    elif control == "view-az-range":
-        assert changed == {"view"}, f"turning the view changed {changed}"
-    else:
-        assert {"angle", "rv"} <= changed, f"the rotation did not change: {changed}"
-        omega = np.array([float(c) for c in after["omega"].split(",")])
-        v = np.array([float(c) for c in after["v"].split(",")])
-        rv = np.array([float(c) for c in after["rv"].split(",")])
-        assert np.linalg.norm(rv - rodrigues.rotate(omega, v)) <= REL * np.linalg.norm(v)
-    tab.wait_for_function("(q) => location.href.includes(q)", arg=query)
+    status = f"#{figure} .ix-status"
+    assert tab.get_attribute(status, "aria-live") == "polite"
+    for control, key, attribute, expected, query in controls:
+        tab.focus(f"#{figure}-{control}")
+        before = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
+        # Emptied, so that the wait below is for this control's announcement.
+        tab.evaluate("(s) => { document.querySelector(s).textContent = ''; }", status)
+        for _ in range(3):
+            tab.keyboard.press(key)
+        after = tab.evaluate(f"() => document.getElementById('{figure}').dataset")
+        assert tab.get_attribute(f"#{figure}", attribute) == expected, (control, after)
+        changed = {k for k in after if after[k] != before.get(k)}
+        if figure == EXPLORER:
+            assert {"error", "bound"} & changed, f"{control}: the numbers did not change: {changed}"
+            phi, n = float(after["phi"]), int(after["terms"])
+            assert close(float(after["error"]), float(truncation_error(phi, n)))
+        elif control == "view-az-range":
+            assert changed == {"view"}, f"turning the view changed {changed}"
+        else:
+            assert {"angle", "rv"} <= changed, f"the rotation did not change: {changed}"
+            omega = np.array([float(c) for c in after["omega"].split(",")])
+            v = np.array([float(c) for c in after["v"].split(",")])
+            rv = np.array([float(c) for c in after["rv"].split(",")])
+            assert np.linalg.norm(rv - rodrigues.rotate(omega, v)) <= REL * np.linalg.norm(v)
+        tab.wait_for_function("(q) => location.href.includes(q)", arg=query)
+        assert tab.evaluate("() => history.length") == history, "a history entry per step"
+        tab.wait_for_function("(s) => document.querySelector(s).textContent.trim()", arg=status)
     url = tab.evaluate("() => location.href")
-    assert tab.evaluate("() => history.length") == history, "a history entry per step"
-    tab.wait_for_function(
-        "(id) => document.querySelector(`#${id} .ix-status`).textContent.length > 0", arg=figure
-    )
-    announced = tab.text_content(f"#{figure} .ix-status") or ""
-    assert tab.get_attribute(f"#{figure} .ix-status", "aria-live") == "polite"
+    assert all(c[4] in url for c in controls), url
     tab.close()
 
     reopened, errors2 = open_figure(context, url, figure)
     again = reopened.evaluate(f"() => document.getElementById('{figure}').dataset")
     for name in ("phi", "terms", "error", "angleDegrees", "axis", "v", "rv", "view"):
         assert again.get(name) == after.get(name), (name, again.get(name), after.get(name))
-    value = reopened.input_value(f"#{figure}-{control.replace('-range', '-number')}")
-    assert value != ""
-    assert float(value) == float(reopened.input_value(f"#{figure}-{control}"))
+    for control, *_ in controls:
+        value = reopened.input_value(f"#{figure}-{control.replace('-range', '-number')}")
+        assert value != ""
+        assert float(value) == float(reopened.input_value(f"#{figure}-{control}"))
     reopened.close()
-    assert announced.strip(), "nothing was announced"
     assert not errors + errors2
 
 
