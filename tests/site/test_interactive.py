@@ -356,7 +356,9 @@ def test_keyboard_changes_the_state_and_the_address(
         assert tab.get_attribute(f"#{figure}", attribute) == expected, (control, after)
         changed = {k for k in after if after[k] != before.get(k)}
         if figure == EXPLORER:
-            assert {"error", "bound"} & changed, f"{control}: the numbers did not change: {changed}"
+            assert {"error", "bound"} & changed, (
+                f"{control}: the numbers did not change: {changed}"
+            )
             phi, n = float(after["phi"]), int(after["terms"])
             assert close(float(after["error"]), float(truncation_error(phi, n)))
         elif control == "view-az-range":
