@@ -8,6 +8,7 @@ r"""The teaching plan (``docs/data/teaching.yml``) against the chapters and the 
   $k$, of the appendix, or of a chapter that a chapter up to $k$ declares under "**Needs:**"
   (chapter 1 borrows chapters 2 and 3); an exercise or a solution's display is never
   borrowed. Put back where they were, the three exercises moved in this version fail it.
+* No paragraph of prose is in two exercises: each statement, hint and solution is its own.
 * Each lecture takes 90 minutes of sections that exist; it assigns only exercises of chapters
   taught by then, and for each objective it claims an exercise that practises it; the
   two-week module assigns every exercise once.
@@ -235,6 +236,47 @@ def test_the_later_chapter_check_can_fail(
     old = [Exercise(e.label, before.get(e.label, e.chapter_page), e.text) for e in exercises]
     flagged = {line.split()[0] for line in late_references(old, numbers)}
     assert flagged == set(before)
+
+
+def shared_paragraphs(exercises: list[Exercise]) -> list[str]:
+    """Each paragraph of prose (60 characters or more, outside code) found in two exercises.
+
+    Every exercise's statement, hint and solution are its own: a paragraph in two of them was
+    copied, as the hint of Exercise 3.2 had kept one of the exercise that moved to a later chapter,
+    with that exercise's eigenvalues.
+    """
+    seen: dict[str, str] = {}
+    shared: list[str] = []
+    for exercise in exercises:
+        for block in re.split(r"\n\s*\n", FENCE_RE.sub("", exercise.text)):
+            paragraph = " ".join(block.split())
+            if len(paragraph) < 60 or paragraph.startswith(("#", "???", "```")):
+                continue
+            first = seen.setdefault(paragraph, exercise.label)
+            if first != exercise.label:
+                shared.append(f"{first} and {exercise.label}: {paragraph[:80]}...")
+    return shared
+
+
+def test_no_two_exercises_share_a_paragraph(exercises: list[Exercise]) -> None:
+    shared = shared_paragraphs(exercises)
+    assert not shared, "paragraphs in two exercises:\n" + "\n".join(shared)
+
+
+def test_the_shared_paragraph_check_can_fail(exercises: list[Exercise]) -> None:
+    """The hint paragraph that Exercise 3.2 had kept of ex-partial-sums-orthogonality is found."""
+    by_label = {e.label: e for e in exercises}
+    source = by_label["ex-partial-sums-orthogonality"].text
+    hint = source[source.index('??? tip "Hint"') :].split("\n\n")[1]
+    tail = by_label["ex-series-tail"]
+    planted = [
+        Exercise(e.label, e.chapter_page, e.text + "\n\n" + hint) if e is tail else e
+        for e in exercises
+    ]
+    shared = shared_paragraphs(planted)
+    assert [line.split(":")[0] for line in shared] == [
+        "ex-series-tail and ex-partial-sums-orthogonality"
+    ], shared
 
 
 def plans(data: dict[str, Any]) -> dict[str, list[dict[str, Any]]]:
