@@ -25,7 +25,8 @@ help:
 	@echo "             (with its problem sheet, site/NAME-exercises.pdf, and site/solutions.pdf),"
 	@echo "             and each lecture's slides, 16:9, site/slides/PLAN-lecture-N.pdf"
 	@echo "make weight  build the site, then measure what Chromium downloads for each page and how"
-	@echo "             fast it opens, as ratios to the 404 page (REPEAT=N: the median of N loads)"
+	@echo "             fast it opens, as ratios to the 404 page (REPEAT=N: the median of N loads;"
+	@echo "             FORMS=1: each page also as MathML only, without math, and rendered once parsed)"
 	@echo "make bench   benchmark the library against scipy, write docs/data/bench.json"
 	@echo "             (QUICK=1: fewer samples and repeats, writes no file)"
 	@echo "make rehearse  deploy two versions with mike into a throwaway repo, check them in Chromium"
@@ -79,8 +80,9 @@ pdf: env browser
 
 # Every page loaded in Chromium from a local server: bytes per kind of file, plain and gzip;
 # elements, time to DOM-interactive, load and first paint, each as a ratio to the 404 page.
+# FORMS=1 also measures each page as MathML only, without math, and rendered once parsed.
 weight: build browser
-	$(RUN) python -m rodrigues_site.page_weight site --repeat $(or $(REPEAT),1)
+	$(RUN) python -m rodrigues_site.page_weight site --repeat $(or $(REPEAT),1) $(if $(FORMS),--forms)
 
 rehearse: env browser
 	$(RUN) pytest tests/build/test_mike_rehearsal.py

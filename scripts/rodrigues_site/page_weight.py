@@ -4,7 +4,8 @@ Usage::
 
     python -m rodrigues_site.page_weight SITE_DIR [--page PAGE ...] [--detail PAGE]
                                          [--repeat N] [--baseline PAGE] [--timeout S]
-                                         [--max-mb MB] [--except PAGE ...] [--chromium PATH]
+                                         [--max-mb MB] [--except PAGE ...] [--forms]
+                                         [--chromium PATH]
 
 Nothing is built: ``SITE_DIR`` is a site made by ``mkdocs build``. It is served over http from
 a loopback server (no compression, as ``mkdocs serve``, ``file://`` and many static hosts do),
@@ -29,6 +30,11 @@ printed with them). A first load of the baseline, not counted, starts the browse
 every page is loaded N times, in N rounds over all pages, and the median of each is shown. With ``--max-mb``, the exit status is 1 when a page (other than the
 ``--except`` ones) transfers more than that many megabytes (10^6 bytes), uncompressed.
 
+With ``--forms``, each page is measured beside the forms it would take under each lighter way
+of showing its math (``rodrigues_site.page_forms``: MathML only, no math at all, rendering held
+until parsed), written as ``NAME--FORM.html`` into a copy of the site, all in the same run;
+a last table sets each page's ratios beside its forms'.
+
 Each load is given ``--timeout`` seconds (120 by default) from navigation to the last response
 read: a page that takes longer (its load event never comes, or its scripts keep the network
 busy) is reported on the standard error, naming the page and the step it was waiting for, is
@@ -46,8 +52,10 @@ import functools
 import gzip
 import http.server
 import os
+import shutil
 import statistics
 import sys
+import tempfile
 import threading
 import time
 import urllib.parse
@@ -58,6 +66,7 @@ from pathlib import Path
 from typing import Any
 
 from rodrigues_site.chromium_flags import HEADLESS_FLAGS
+from rodrigues_site.page_forms import FORMS, form_name
 
 CHROMIUM_ARGS = list(HEADLESS_FLAGS)
 #: Columns of the table: Playwright's resource types, grouped.
@@ -303,6 +312,45 @@ def timing_table(weights: list[Weight], baseline: Weight | None, repeat: int) ->
     return "\n".join(lines)
 
 
+def forms_table(weights: list[Weight], baseline: Weight, pages: list[str]) -> str:
+    """Each page's DOM-interactive and first paint against ``baseline``, as built and in each
+    of its forms, side by side."""
+    by_page = {w.page: w for w in weights}
+    columns = ["as built", *FORMS]
+    width = max(len("page"), *(len(p) for p in pages))
+    head = f"{'page':<{width}} " + " ".join(f"{c:>17}" for c in columns)
+    lines = [
+        f"forms of each page: DOM-interactive / first paint, as ratios to {baseline.page}",
+        "",
+        head,
+        "-" * len(head),
+    ]
+    for page in pages:
+        cells = []
+        for name in [page, *(form_name(page, form) for form in FORMS)]:
+            w = by_page.get(name)
+            if w is None:
+                cells.append(f"{'-':>17}")
+                continue
+            inter = w.interactive / baseline.interactive
+            cells.append(f"{f'{inter:.2f} / {w.paint / baseline.paint:.2f}':>17}")
+        lines.append(f"{page:<{width}} " + " ".join(cells))
+    return "\n".join(lines)
+
+
+def write_forms(site: Path, pages: list[str], into: Path) -> list[str]:
+    """A copy of ``site`` in ``into`` with each page's forms beside it; their paths."""
+    shutil.copytree(site, into, dirs_exist_ok=True)
+    written = []
+    for page in pages:
+        html = (site / page).read_text(encoding="utf-8")
+        for form, make in FORMS.items():
+            name = form_name(page, form)
+            (into / name).write_text(make(html), encoding="utf-8")
+            written.append(name)
+    return written
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("site", type=Path, help="a built site (mkdocs build)")
@@ -325,6 +373,11 @@ def main(argv: list[str] | None = None) -> int:
         default=TIMEOUT,
         help=f"seconds one load may take before it is given up (default {TIMEOUT:g})",
     )
+    parser.add_argument(
+        "--forms",
+        action="store_true",
+        help="also measure each page as MathML only, without math, and rendered once parsed",
+    )
     parser.add_argument("--chromium", help="the Chromium binary")
     args = parser.parse_args(argv)
     if args.repeat < 1:
@@ -344,6 +397,26 @@ def main(argv: list[str] | None = None) -> int:
     if not Path(chromium).is_file():
         parser.error(f"--chromium must be a Chromium binary; {chromium} does not exist")
 
+    if args.forms and baseline is None:
+        parser.error("--forms compares pages with the baseline: the site has no 404.html")
+
+    with tempfile.TemporaryDirectory(prefix="page-forms-") as copy:
+        formed = [p for p in pages if p != baseline] if args.forms else []
+        if formed:
+            pages = [*pages, *write_forms(site, formed, Path(copy))]
+            site = Path(copy)
+        status, weights, base = measure_all(site, pages, baseline, chromium, args)
+    if formed and base is not None:
+        print()
+        print(forms_table(weights, base, formed))
+    return status
+
+
+def measure_all(
+    site: Path, pages: list[str], baseline: str | None, chromium: str, args: argparse.Namespace
+) -> tuple[int, list[Weight], Weight | None]:
+    """Load and print ``pages`` as ``main`` was asked; the exit status, every page's
+    weight and the baseline's."""
     from playwright.sync_api import sync_playwright
 
     measured = sorted(set(pages) | set(args.detail) | ({baseline} if baseline else set()))
@@ -399,7 +472,7 @@ def main(argv: list[str] | None = None) -> int:
         for w in over:
             print(f"{w.page}: {mb(w.total)} MB > {args.max_mb} MB", file=sys.stderr)
         status = 1 if over else status
-    return status
+    return status, weights, base
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import gzip
 import importlib
+import re
 import shutil
 import subprocess
 import sys
@@ -221,3 +222,26 @@ def test_refuses_a_timeout_that_is_not_positive(
         tool.main([str(site), "--timeout", "0"])
     assert exit_info.value.code == 2
     assert "--timeout must be a positive number of seconds; got 0" in capsys.readouterr().err
+
+
+def test_forms_are_measured_beside_the_page_in_a_copy_of_the_site(site: Path) -> None:
+    """``--forms``: each form of the page is loaded in the same run, named NAME--FORM.html,
+    and set beside the page in the last table; the site itself gains no file."""
+    before = sorted(p.name for p in site.rglob("*"))
+    run = run_tool(str(site), "--page", "index.html", "--forms")
+    assert run.returncode == 0, run.stderr
+    assert sorted(p.name for p in site.rglob("*")) == before
+    _, rows = timing_rows(run.stdout)
+    forms = ["mathml", "nomath", "blocked"]
+    assert set(rows) == {"index.html", *(f"index--{form}.html" for form in forms)}, run.stdout
+    heading, table = run.stdout.rstrip().split("\n\n")[-2:]
+    assert heading.startswith("forms of each page: DOM-interactive / first paint")
+    head, _, row = table.splitlines()
+    assert head.split()[1:] == ["as", "built", *forms]
+    cells = re.findall(r"(\d+\.\d\d) / (\d+\.\d\d)", row)
+    assert row.split()[0] == "index.html"
+    assert len(cells) == 4, row
+    # Each cell is that page's row of the timing table, as ratios to the 404 page.
+    names = ["index.html", *(f"index--{form}.html" for form in forms)]
+    for (inter, paint), name in zip(cells, names, strict=True):
+        assert (inter, paint) == (rows[name][8], rows[name][10]), (name, row)
