@@ -19,8 +19,11 @@ vectors. Below $\phi = 2^{-27}$, $\tan(\phi/2)$ and $\sin(\phi/2)$ equal $\phi/2
 (their relative corrections, $\phi^2/12$ and $\phi^2/24$, are under $2^{-57}$), so tiny angles
 never enter the coefficients through a division by $\phi$ or its square: no underflow, down to
 the smallest subnormal. This is how \eqref{eq:stable-coefficients} is carried out here. The
-entries built from $\mathbf g$ and $\mathbf q$ stay of order 1, so nothing overflows either, up
-to the largest $\|\boldsymbol\omega\|$ that ``float64`` holds.
+entries of $R$ stay of order 1, and nothing overflows either, up to the largest
+$\|\boldsymbol\omega\|$ that ``float64`` holds: the largest intermediate,
+$\mathbf g\cdot\mathbf g = \tan^2(\phi/2)$, is large only where $\phi/2$ lies within
+rounding of an odd multiple of $\pi/2$ (about $3 \times 10^{32}$ at the ``float64`` angle
+nearest $\pi$), far below the range of ``float64``.
 
 Dtypes
 ------
@@ -96,7 +99,7 @@ def exp(omega: ArrayLike) -> NDArray[np.floating[Any]]:
     1.5 $\varepsilon\phi$, since the rounding of $\phi$ itself, relative error
     $\varepsilon$, moves the angle by $\varepsilon\phi$ radians. That rounding is also most
     of the error at large angles below $\pi$: the ``float64`` norm
-    $\|\boldsymbol\omega\|$ is off by up to about 1.35 units in its last place, and near
+    $\|\boldsymbol\omega\|$ is off by up to about 1.4 units in its last place, and near
     $\pi$ the matrix moves with the angle at slope up to 1. The tests assert these bounds
     against a 60-digit reference; the page [Performance and accuracy](../performance.md)
     shows the errors and the speed beside SciPy's.

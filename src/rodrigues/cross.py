@@ -3,9 +3,10 @@ the powers of $[\mathbf n]_\times$.
 
 Dtypes follow `rodrigues._validation`: ``float64`` and ``float32`` input is returned in
 the same dtype, integers are promoted to ``float64``, everything else is refused with a
-`TypeError`. [`hat`][] and [`vee`][] only move (and for [`vee`][] average) entries, so
-they are exact in either precision; [`axis_angle`][] evaluates in ``float64`` and rounds once
-to the input's dtype.
+`TypeError`. [`hat`][] only moves entries and [`vee`][] averages pairs of them, so both are
+exact in either precision on floating-point input ([`vee`][] on exactly skew-symmetric
+input; integers beyond $2^{53}$ are rounded once, when promoted); [`axis_angle`][] evaluates
+in ``float64`` and rounds once to the input's dtype.
 """
 
 from __future__ import annotations
@@ -53,7 +54,8 @@ def hat(omega: ArrayLike) -> NDArray[np.floating[Any]]:
         The skew-symmetric matrices
         $\begin{pmatrix} 0 & -\omega_3 & \omega_2 \\ \omega_3 & 0 & -\omega_1 \\
         -\omega_2 & \omega_1 & 0 \end{pmatrix}$, in the dtype of ``omega`` (``float64`` for
-        integer input). The entries are copies of the input's, so the result is exact.
+        integer input). The entries are copies of the input's, so the result is exact for
+        floating-point input (integers beyond $2^{53}$ are rounded once, when promoted).
 
     Raises
     ------

@@ -403,8 +403,9 @@ def lagrange_bound(phi: ArrayLike, terms: int) -> _FloatArray:
     $r_N(z) = \frac{z^N}{(N-1)!}\int_0^1 (1-t)^{N-1} e^{tz}\,dt$, and $|e^{ti\phi}| = 1$,
     so $\|\Delta_N\|_2 = |r_N(i\phi)| \le |\phi|^N/N!$ for $N \ge 1$ (Lagrange's form of the
     remainder of $\cos$ and $\sin$ gives the same bound for each coefficient). For
-    $N < |\phi|$ the bound is far from the truth (it grows with $N$ while the error
-    stays near the largest term), for $N \gg |\phi|$ it is sharp: the ratio tends to 1.
+    $N < |\phi|$ the error grows with $N$ as the bound does, and the bound exceeds it by a
+    factor of about $|\phi|/N$ at small $N$, about $\sqrt2$ near $N = |\phi|$; for
+    $N \gg |\phi|$ it is sharp: the ratio tends to 1.
     The product $\prod_{k \le N} |\phi|/k$ is formed in double-double with a separate
     exponent, so it is correctly rounded to about one ulp with no intermediate overflow.
 
@@ -471,8 +472,8 @@ def terms_needed(phi: ArrayLike, tol: float, norm: Norm = "spectral") -> NDArray
     not from the bound \eqref{eq:lagrange-bound} (the smallest $N \ge |\phi|$ with
     $|\phi|^N/N! \le$ ``tol`` can ask for a term more than is needed). For $N \ge |\phi|$ the
     error decreases with $N$ (proved for $N + 1 > 1.62\,|\phi|$ in the convergence chapter,
-    and checked numerically below that by the tests), so this is the smallest $N$ with error
-    $\le$ ``tol``, and
+    and checked numerically below that by the tests), so this is the smallest $N$ from which
+    on every error is $\le$ ``tol``, and
     ``error(N) <= tol < error(N - 1)``. It is stated "from which on" because below $|\phi|$ the
     error is not monotone: $N = 0$ has error 1 for every angle, and at $\phi = 2\pi$ the single
     term $I$ is exact while $N = 2, 3, \dots$ are not; such isolated early hits are not
@@ -657,7 +658,7 @@ def rounding_error_model(phi: ArrayLike, terms: int, eps: float | None = None) -
     partial sums near the largest term, and when the terms later cancel down to a result of
     size 1 that absolute error stays. The largest term is at $k = \lfloor|\phi|\rfloor$ once
     $N > |\phi|$ (about $e^{|\phi|}/\sqrt{2\pi|\phi|}$), so the modelled error reaches 1 near
-    $|\phi| \approx 38.6$, whatever the number of terms. The constant is $c = 1$
+    $|\phi| \approx 38.8$, whatever the number of terms. The constant is $c = 1$
     (``ROUNDING_MODEL_CONSTANT``), fitted to the spectral norm of the error of
     ``expm_series(hat(omega), N)`` against the exact truncated series (high-precision
     [`rodrigues.reference.expm_series_reference`][]), with $N$ large enough that the truncation

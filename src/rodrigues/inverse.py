@@ -104,8 +104,8 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     R : array_like of shape (..., 3, 3)
         Rotation matrices, any leading batch shape.
     atol : float, optional
-        Largest accepted $\max_{ij} |(R^T R - I)_{ij}|$ ($\det R > 0$ is required as well,
-        which then separates rotations from reflections, $\det R = \pm 1$). By default
+        Largest accepted $\max_{ij} |(R^T R - I)_{ij}|$ ($\det R > \tfrac12$ is required as
+        well, which separates rotations, $\det R = 1$, from reflections, $\det R = -1$). By default
         $\sqrt{\varepsilon}$ for the dtype of ``R`` ($1.5 \times 10^{-8}$ for ``float64``,
         $3.5 \times 10^{-4}$ for ``float32``): rotations computed in floating point are
         orthogonal to a few $\varepsilon$, so anything farther is not a rotation (pass it
@@ -124,11 +124,12 @@ def log(R: ArrayLike, *, atol: float | None = None) -> NDArray[np.floating[Any]]
     Raises
     ------
     TypeError
-        If ``R`` is not real numeric data.
+        If ``R`` is not real numeric data, or ``atol`` is not a real number.
     ValueError
-        If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative
-        or above ``MAX_ATOL`` ($1/2$), or if some matrix is not a rotation within ``atol``:
-        the message gives the computed $\max |R^T R - I|$ or $\det R$ and the batch index.
+        If ``R`` does not have shape ``(..., 3, 3)``, is not finite, if ``atol`` is negative,
+        not finite or above ``MAX_ATOL`` ($1/2$), or if some matrix is not a rotation within
+        ``atol``: the message gives the computed $\max |R^T R - I|$ or $\det R$ and the batch
+        index.
 
     Notes
     -----

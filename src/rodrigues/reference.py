@@ -648,7 +648,8 @@ def truncation_error_reference(
     result far below its terms, such as $\phi = 10^{-20}$, $N = 180$), the tail
     $\sum_{k \ge N} (i\phi)^k/k!$ is summed instead: its terms decrease, so nothing cancels.
     For $N < |\phi|$ the difference loses few digits (the result is about the last term), so
-    huge angles are cheap: ``(1e300, 3)`` takes some 600 digits. A case that would still need
+    huge angles are cheap: ``(1e150, 3)``, about $5 \times 10^{299}$, takes about ``dps`` + 20
+    digits, as a small angle does. A case that would still need
     more than ``MAX_WORKING_DIGITS`` is refused.
 
     Examples

@@ -29,7 +29,8 @@ happened. Nothing is rescaled or rerouted to another method: the series is the o
 The work is bounded by the argument, not by ``terms``: the terms shrink once $k > |\phi|$ and
 soon underflow to exactly zero, after which every later term is zero as well and adds nothing,
 so the summation stops there with the same result, bit for bit, as summing all of them
-(``sin_series(1.0, 10**9)`` stops at $k = 178$, where $1/k!$ has underflowed). Nothing is kept
+(``sin_series(1.0, 10**9)`` stops at the first power past $k = 178$, where $1/k!$ has
+underflowed). Nothing is kept
 but the running term and sum. [`euler_partial_sums`][] returns every partial sum, so its memory
 is its result's: it refuses a result of more than $2^{26}$ entries with a `ValueError` before
 allocating it.
@@ -305,10 +306,12 @@ def sin_series(phi: ArrayLike, terms: int) -> _FloatArray:
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
-        If a term $|\phi|^k/k!$ that is summed, or the partial sum, overflows the dtype
-        (about $|\phi| > 707$ in ``float64``, $|\phi| > 87$ in ``float32``, when enough
-        terms are kept to reach the largest ones). The message names the first such angle,
-        its index and $k$. A subclass of `OverflowError` and `ValueError`.
+        If a term $|\phi|^k/k!$ that is summed (or the product of the term before and $\phi$
+        it is computed from), or the partial sum, overflows the dtype (about $|\phi| > 707$
+        in ``float64``, $|\phi| > 87$ in ``float32``, when enough terms are kept to reach the
+        largest ones).
+        The message names the first such angle, its index and $k$. A subclass of
+        `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -355,8 +358,9 @@ def one_minus_cos_series(phi: ArrayLike, terms: int) -> _FloatArray:
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
-        If a term $\phi^k/k!$ that is summed, or the partial sum, overflows the dtype (see
-        [`sin_series`][]). A subclass of `OverflowError` and `ValueError`.
+        If a term $\phi^k/k!$ that is summed (or the product it is computed from), or the
+        partial sum, overflows the dtype (see [`sin_series`][]). A subclass of
+        `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -405,9 +409,10 @@ def regrouped_series(omega: ArrayLike, terms: int) -> _FloatArray:
         If ``omega`` does not have shape ``(..., 3)``, is not finite, or ``terms`` is
         negative.
     SeriesOverflowError
-        If a summed term $\phi^k/k!$ of $s_N$ or $c_N$ or a partial sum overflows the dtype,
-        $\phi = \|\boldsymbol\omega\|$ (see [`sin_series`][]); the message names the angle and
-        the index of the first such vector. A subclass of `OverflowError` and `ValueError`.
+        If a summed term $\phi^k/k!$ of $s_N$ or $c_N$ (or the product it is computed from) or
+        a partial sum overflows the dtype, $\phi = \|\boldsymbol\omega\|$ (see
+        [`sin_series`][]); the message names the angle and the index of the first such
+        vector. A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
@@ -488,8 +493,8 @@ def euler_series(phi: ArrayLike, terms: int) -> _ComplexArray:
     ValueError
         If ``phi`` is not finite or ``terms`` is negative.
     SeriesOverflowError
-        If a term $(i\phi)^k/k!$ or the partial sum overflows the dtype (see
-        [`sin_series`][]). A subclass of `OverflowError` and `ValueError`.
+        If a term $(i\phi)^k/k!$ (or the product it is computed from) or the partial sum
+        overflows the dtype (see [`sin_series`][]). A subclass of `OverflowError` and `ValueError`.
 
     Notes
     -----
