@@ -367,9 +367,9 @@ def test_cancellation_draws_its_data() -> None:
     lines = fig.lines[0]
     take_line(lines, phis, fig.column("relative_error_one_minus_cos"), "1 - cos")
     take_line(lines, phis, fig.column("relative_error_two_sin_squared_half"), "2 sin^2")
-    guide = EPS / phis**2
+    guide = EPS / (2 * phis**2)  # the bound of the floating-point chapter
     shown = guide <= 2.0
-    take_line(lines, phis[shown], guide[shown], "eps / phi^2")
+    take_line(lines, phis[shown], guide[shown], "eps / (2 phi^2)")
     assert lines == []
     # Every reference value, against mpmath's 1 - cos at 60 digits (no cancellation there).
     with mpmath.workdps(60):

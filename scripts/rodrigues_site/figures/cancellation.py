@@ -3,9 +3,9 @@ r"""Figure ``cancellation``: $1 - \cos\phi$ loses its digits for small $\phi$; $
 Both formulas are evaluated the way a program would, in float64 with numpy, for $\phi$ from
 $10^{-10}$ to $1$, and compared with $1 - \cos\phi$ of the same float64 $\phi$ computed by
 mpmath at 40 significant digits (the reference is data, not a formula under test). The
-subtraction $1 - \cos\phi$ cancels: $\cos\phi$ is rounded to a relative accuracy of about
-$\varepsilon$, which is a relative error of about $\varepsilon/\phi^2$ in the small difference,
-and below $\phi \approx 10^{-8}$ the computed $\cos\phi$ is exactly 1, so the result is 0
+subtraction $1 - \cos\phi$ cancels: $\cos\phi$, just below 1, is rounded to within
+$\varepsilon/4$, which is a relative error of up to $\varepsilon/(2\phi^2)$ in the small
+difference $\phi^2/2$, and below $\phi \approx 10^{-8}$ the computed $\cos\phi$ is exactly 1, so the result is 0
 (relative error 1). The half-angle form \eqref{eq:half-angle} has no subtraction and stays
 within a few $\varepsilon$.
 """
@@ -55,7 +55,7 @@ def cancellation() -> tuple[Figure, Table]:
     style.points(
         ax.loglog, ANGLES, half_angle_error, style.BLUE, marker="s", size=3.5, label=label
     )
-    guide = eps / ANGLES**2
+    guide = eps / (2 * ANGLES**2)
     shown = guide <= 2.0
     ax.loglog(
         ANGLES[shown],
@@ -63,7 +63,7 @@ def cancellation() -> tuple[Figure, Table]:
         linestyle="--",
         linewidth=1.4,
         color=style.INK,
-        label=r"$\varepsilon/\phi^2$",
+        label=r"$\varepsilon/(2\phi^2)$",
     )
     ax.axhline(eps, linestyle=":", linewidth=1.4, color=style.INK)
     ax.text(1.5e-10, eps * 1.8, r"$\varepsilon = 2^{-52}$", fontsize=12, va="bottom")

@@ -158,7 +158,7 @@ def power_cycle() -> tuple[Figure, Table]:
     ax.text(
         3.25,
         1.95,
-        r"$[\mathbf{n}]_\times^k = a\,[\mathbf{n}]_\times + b\,[\mathbf{n}]_\times^2$",
+        r"$[\mathbf{n}]_\times^k = a\,[\mathbf{n}]_\times + b\,[\mathbf{n}]_\times^2\;(k \geq 1)$",
         ha="right",
         va="top",
         fontsize=13,
@@ -166,7 +166,7 @@ def power_cycle() -> tuple[Figure, Table]:
     ax.text(
         -3.25,
         -1.95,
-        rf"$[\mathbf{{n}}]_\times^{{k+{period}}} = [\mathbf{{n}}]_\times^{{k}}$",
+        rf"$[\mathbf{{n}}]_\times^{{k+{period}}} = [\mathbf{{n}}]_\times^{{k}}\;(k \geq 1)$",
         ha="left",
         va="bottom",
         fontsize=13,
