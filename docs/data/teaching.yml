@@ -109,7 +109,8 @@ plans:
   - id: module
     title: The two-week module
     summary: >-
-      Six lectures of 90 minutes, three a week: the derivation in four, the numerics in two.
+      Six lectures of 90 minutes, three a week: the derivation in four, the numerics in two
+      (the last also reads the original derivation).
       Every exercise of the site is assigned once.
     lectures:
       - title: A rotation is an exponential
